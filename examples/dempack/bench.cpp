@@ -1,11 +1,211 @@
-// dempack bench: placeholder until its issue lands (it refuses to run rather than pretend).
+// dempack bench: times N steps of the real solver (Simulation<Model>, the same code `dempack pack`
+// runs) on the paper's bed, and prints one JSON object: particle-steps per second, contacts,
+// neighbour rebuilds, seconds per phase and a checksum of the final state (so that two runs, say
+// with 1 and 2 threads, can be compared bit for bit).
+//
+//   dempack bench [--state dense|dilute|FILE] [--box xlo xhi ylo yhi zlo zhi] [--model hertz|hooke]
+//                 [--cohesion none|sjkr|vdw|sjkr+vdw] [--threads N] [--steps N] [--dt S] [--skin M]
+//   dempack bench --make-dense-bed FILE [--seed N]
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <variant>
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+#include <dempack/contact/dispatch.hpp>
+#include <dempack/io/json.hpp>
+#include <dempack/solver/simulation.hpp>
+#include <dempack/version.hpp>
+
+#include "bench_beds.hpp"
+#include "cli.hpp"
 #include "commands.hpp"
 
 namespace dempack::cli {
-int run_bench(const std::vector<std::string>&) {
-  std::cerr << "dempack bench: not implemented in this build\n";
-  return 2;
+
+namespace {
+
+void bench_help() {
+  std::cout << "usage: dempack bench [flags]        times the solver; prints one JSON object\n"
+               "  --state dense|dilute|FILE   the bed (default dense: data/dense_bed_4500.txt, the paper's\n"
+               "                              4500 x 75 um settled; dilute: its contact-free start at\n"
+               "                              porosity 0.75; FILE: one sphere per line, `x y z r` or\n"
+               "                              `id x y z r` in m, '#' comments). Every sphere starts at rest\n"
+               "                              with empty contact history.\n"
+               "  --box XLO XHI YLO YHI ZLO ZHI   the walls for a FILE (else its `# box ...` line)\n"
+               "  --model hertz|hooke         normal law (default hertz); tangential history and CDT rolling\n"
+               "  --cohesion none|sjkr|vdw|sjkr+vdw   (default none)\n"
+               "  --threads N                 OpenMP threads (default: OMP_NUM_THREADS or all cores)\n"
+               "  --steps N                   steps to time (default 20000)\n"
+               "  --dt S                      time step, s (default 1e-8)\n"
+               "  --skin M                    Verlet skin, m (default 0: automatic, 0.2 x smallest radius)\n"
+               "  --seed N                    seed of the dilute placement (default 1)\n"
+               "  --make-dense-bed FILE       settle the dilute paper case (softened stiffness, larger dt,\n"
+               "                              then stiffened to Table 1 iron) and write it to FILE\n";
 }
+
+std::string hex(std::uint64_t v) {
+  char buffer[19];
+  std::snprintf(buffer, sizeof buffer, "0x%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(colon + 2);
+    }
+  return "unknown";
+}
+
+template <class Model>
+json::Value time_solver(const bench::Bed& bed, const Material& m, const SimulationConfig& config, long steps) {
+  Simulation<Model> sim({m}, 0, bed.particles, bed.box, config);
+  sim.reset_timings();
+  const auto start = std::chrono::steady_clock::now();
+  sim.run(static_cast<std::uint64_t>(steps));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto& d = sim.diagnostics();
+  const double n = static_cast<double>(sim.particles().size());
+  json::Value out{json::Object{}};
+  out.set("particle_steps_per_second", n * static_cast<double>(steps) / seconds);
+  out.set("seconds", seconds);
+  out.set("contact_model", Model::name());
+  out.set("particles", sim.particles().size());
+  out.set("steps", steps);
+  out.set("dt", config.dt);
+  out.set("skin", sim.config().skin);
+  json::Value contacts{json::Object{}};
+  contacts.set("pairs", d.contacts.pairs);
+  contacts.set("walls", d.contacts.walls);
+  contacts.set("pairs_per_particle", static_cast<double>(d.contacts.pairs) / n);
+  out.set("contacts", std::move(contacts));
+  out.set("max_overlap_ratio", d.contacts.max_overlap_ratio);
+  out.set("listed_pairs", d.listed_pairs);
+  out.set("listed_pairs_per_particle", static_cast<double>(d.listed_pairs) / n);
+  out.set("neighbor_rebuilds", d.neighbor_rebuilds);
+  json::Value phases{json::Object{}};
+  phases.set("neighbor", d.timings.neighbor_seconds);
+  phases.set("pairs", d.timings.pair_seconds);
+  phases.set("walls", d.timings.wall_seconds);
+  phases.set("integration", d.timings.integration_seconds);
+  out.set("phase_seconds", std::move(phases));
+  out.set("mean_speed", bench::mean_speed(sim.particles()));
+  out.set("state_checksum", hex(sim.state_checksum()));
+  return out;
+}
+
+}  // namespace
+
+int run_bench(const std::vector<std::string>& argv) {
+  const Args a(argv, {"--state", "--model", "--cohesion", "--threads", "--steps", "--dt", "--skin", "--seed",
+                      "--make-dense-bed"},
+               {"--help"}, {{"--box", 6}});
+  if (a.has("--help")) {
+    bench_help();
+    return 0;
+  }
+  if (!a.positional().empty()) throw InputError("argument", a.positional().front(), "unexpected positional argument");
+  const long seed = a.integer("--seed", 1);
+  if (seed < 0) throw InputError("--seed", a.text("--seed", ""), "must be >= 0");
+  const long threads = a.integer("--threads", 0);
+  if (threads < 0 || threads > 1024) throw InputError("--threads", a.text("--threads", ""), "must be in [1, 1024]");
+#if defined(_OPENMP)
+  if (threads > 0) omp_set_num_threads(static_cast<int>(threads));
+  const int threads_used = omp_get_max_threads();
+#else
+  const int threads_used = 1;
+#endif
+
+  if (a.has("--make-dense-bed")) {
+    const std::string file = a.text("--make-dense-bed", "");
+    if (file.empty()) throw InputError("--make-dense-bed", file, "needs a file name");
+    for (const char* f : {"--state", "--model", "--cohesion", "--steps", "--dt", "--skin", "--box"})
+      if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --make-dense-bed");
+    const auto start = std::chrono::steady_clock::now();
+    const bench::Bed bed = bench::make_dense_bed(static_cast<std::uint64_t>(seed), std::cerr);
+    bench::write_bed(file, bed,
+                     "dense bed: the paper's case (4500 x 75 um Table 1 iron, 6 x 6 mm box) settled by `dempack bench "
+                     "--make-dense-bed` (seed " + std::to_string(seed) + ", dempack " + std::string(version_string) + ")");
+    json::Value out{json::Object{}};
+    out.set("dense_bed", file);
+    out.set("particles", bed.particles.size());
+    out.set("seed", seed);
+    out.set("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    out.write(std::cout);
+    std::cout << "\n";
+    return 0;
+  }
+
+  const std::string state = a.text("--state", "dense");
+  const std::string model = a.text("--model", "hertz");
+  const std::string cohesion = a.text("--cohesion", "none");
+  const long steps = a.integer("--steps", 20000);
+  if (steps <= 0) throw InputError("--steps", a.text("--steps", ""), "must be > 0");
+  SimulationConfig config;
+  config.dt = a.number("--dt", 1e-8);
+  if (!(config.dt > 0)) throw InputError("--dt", a.text("--dt", ""), "must be > 0");
+  config.skin = a.number("--skin", 0.0);
+  if (config.skin < 0) throw InputError("--skin", a.text("--skin", ""), "must be >= 0 (0 = automatic)");
+  std::optional<Box> box;
+  if (a.has("--box")) {
+    const auto v = a.numbers("--box", 6);
+    box = Box{Vec3(v[0], v[2], v[4]), Vec3(v[1], v[3], v[5])};
+    if (!(box->hi.array() > box->lo.array()).all())
+      throw InputError("--box", "(given)", "each upper bound must exceed its lower bound");
+    if (state == "dense" || state == "dilute") throw InputError("--box", "(given)", "only used with --state FILE");
+  }
+  AnyModel chosen;
+  try {
+    chosen = select_model(model, cohesion);
+  } catch (const InputError& e) {
+    throw InputError(e.field() == "model" ? "--model" : "--cohesion", e.value(), "unknown name");
+  }
+
+  const Material iron = Material::table1_iron();
+  bench::Bed bed;
+  std::string state_file;
+  if (state == "dilute") {
+    bed = bench::dilute_bed(iron, static_cast<std::uint64_t>(seed));
+  } else if (state == "dense") {
+    const auto found = bench::find_dense_bed();
+    if (!found)
+      throw InputError("--state", "dense",
+                       "data/dense_bed_4500.txt not found (set DEMPACK_DATA_DIR, or make it with "
+                       "`dempack bench --make-dense-bed FILE` and pass --state FILE)");
+    state_file = found->string();
+    bed = bench::read_bed(*found, iron);
+  } else {
+    state_file = state;
+    bed = bench::read_bed(state, iron, box);
+  }
+
+  json::Value out = std::visit(
+      [&](auto tag) {
+        using M = typename decltype(tag)::type;
+        return time_solver<M>(bed, iron, config, steps);
+      },
+      chosen);
+  out.set("state", state);
+  if (!state_file.empty()) out.set("state_file", state_file);
+  out.set("model", model);
+  out.set("cohesion", cohesion);
+  out.set("threads", threads_used);
+  out.set("cpu", cpu_model());
+  out.set("dempack_version", std::string(version_string));
+  out.write(std::cout);
+  std::cout << "\n";
+  return 0;
+}
+
 }  // namespace dempack::cli

@@ -95,7 +95,7 @@ void check_list(const Cloud& c, double skin, std::size_t max_cells) {
 
 }  // namespace
 
-TEST_CASE("cell grid: a stable counting sort by cell (x fastest), every particle in the cell of its position") {
+TEST_CASE("cell grid: a stable counting sort by cell, every particle in the cell of its position") {
   const Cloud c = random_cloud(2000, 2e-3, 11);
   CellGrid grid;
   const double edge = 250e-6;
@@ -126,7 +126,7 @@ TEST_CASE("cell grid: a stable counting sort by cell (x fastest), every particle
     CHECK(grid.dims()[static_cast<std::size_t>(a)] >= 1);
     CHECK((hi[a] - lo[a]) / static_cast<double>(grid.dims()[static_cast<std::size_t>(a)]) >= edge);
   }
-  // A particle's cell coordinates follow its position: x fastest.
+  // A particle's cell coordinates follow its position.
   for (std::size_t k = 0; k < order.size(); ++k) {
     const auto cc = grid.coords(grid.cell_of(k));
     for (int a = 0; a < 3; ++a) {

@@ -5,7 +5,10 @@
 // their current order): the order is a pure function of the positions, never of threads or
 // atomics, and neighbours end up near each other in memory.
 //
-// Cells are numbered x fastest: c = (iz * ny + iy) * nx + ix.
+// Cells are numbered with the axis of fewest cells fastest and that of most cells slowest (x, y, z
+// on ties): c = (i_slow * n_mid + i_mid) * n_fast + i_fast. Cells adjacent along the slow axis are
+// then as close in memory as they can be; in a flat bed (a few cells high) vertical neighbours
+// are next to each other, and the force loop's accesses stay within a small window.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -56,6 +59,8 @@ class CellGrid {
       const double e = extent[a] > 0 ? extent[a] / static_cast<double>(dims_[a]) : edge;
       inv_edge_[a] = 1.0 / std::max(e, edge);
     }
+    axis_ = {0, 1, 2};
+    std::stable_sort(axis_.begin(), axis_.end(), [&](int a, int b) { return dims_[static_cast<std::size_t>(a)] < dims_[static_cast<std::size_t>(b)]; });
     const std::size_t cells = cell_count();
 
     // Stable counting sort by cell.
@@ -87,14 +92,26 @@ class CellGrid {
   }
   const std::array<std::int64_t, 3>& dims() const noexcept { return dims_; }
 
-  /// Cell coordinates of cell c.
+  /// Cell coordinates (x, y, z) of cell c.
   std::array<std::int64_t, 3> coords(std::size_t c) const noexcept {
     const auto ci = static_cast<std::int64_t>(c);
-    return {ci % dims_[0], (ci / dims_[0]) % dims_[1], ci / (dims_[0] * dims_[1])};
+    const auto f = static_cast<std::size_t>(axis_[0]), m = static_cast<std::size_t>(axis_[1]),
+               s = static_cast<std::size_t>(axis_[2]);
+    std::array<std::int64_t, 3> out{};
+    out[f] = ci % dims_[f];
+    out[m] = (ci / dims_[f]) % dims_[m];
+    out[s] = ci / (dims_[f] * dims_[m]);
+    return out;
   }
+  /// Index of the cell at coordinates (x, y, z).
   std::size_t index(std::int64_t ix, std::int64_t iy, std::int64_t iz) const noexcept {
-    return static_cast<std::size_t>((iz * dims_[1] + iy) * dims_[0] + ix);
+    const std::int64_t c[3] = {ix, iy, iz};
+    const auto f = static_cast<std::size_t>(axis_[0]), m = static_cast<std::size_t>(axis_[1]),
+               s = static_cast<std::size_t>(axis_[2]);
+    return static_cast<std::size_t>((c[s] * dims_[m] + c[m]) * dims_[f] + c[f]);
   }
+  /// The axes from fastest to slowest varying in the cell index.
+  const std::array<int, 3>& axis_order() const noexcept { return axis_; }
 
  private:
   std::uint32_t cell_index(const Vec3& p) const noexcept {
@@ -109,6 +126,7 @@ class CellGrid {
   Vec3 origin_ = Vec3::Zero();
   Vec3 inv_edge_ = Vec3::Ones();
   std::array<std::int64_t, 3> dims_{1, 1, 1};
+  std::array<int, 3> axis_{0, 1, 2};
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> cell_begin_;
   std::vector<std::uint32_t> order_;

@@ -4,11 +4,13 @@
 //   (a) pairs:  each listed pair k is evaluated by exactly one thread, which writes its PairForce
 //               parts and its history slot k (the "per-thread history buffers" are the threads'
 //               blocks of the list; no atomics, no per-thread force copies);
-//   (b) gather: each particle sums the forces of its interacting pairs in increasing order of the
-//               partner's id, then its walls in wall order, then gravity.
+//   (b) gather: each particle sums the forces of its pairs in increasing order of the partner's
+//               id (pairs out of reach hold zeros, which change no bit of the sum), then its walls
+//               in wall order, then gravity.
 // Phase (b)'s order depends on ids only, never on the list order, on which pairs are listed but
 // out of reach, or on the thread count. Counts and maxima (the diagnostics) are reduced with +
-// and max, which are exact in any order.
+// and max, which are exact in any order. For the laws of the study, phase (a) and the walls run
+// four contacts at a time (detail/contact_batch.hpp), with the bits of the scalar evaluation.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -18,48 +20,42 @@
 #include <dempack/contact/concepts.hpp>
 #include <dempack/contact/geometry.hpp>
 #include <dempack/core/particle_system.hpp>
+#include <dempack/solver/detail/contact_batch.hpp>
+#include <dempack/solver/force_data.hpp>
 #include <dempack/walls/box.hpp>
+
+// The laws are small functions the compiler may decline to inline one by one (their geometry and
+// results then go through memory); the loops ask for everything to be inlined into them.
+#if defined(__GNUC__)
+#define DEMPACK_FLATTEN
+#else
+#define DEMPACK_FLATTEN
+#endif
 
 namespace dempack {
 
-/// Contacts seen by one force evaluation.
-struct ContactTally {
-  std::uint64_t pairs = 0;          ///< touching particle pairs
-  std::uint64_t walls = 0;          ///< touching particle-wall contacts
-  double max_overlap_ratio = 0;     ///< max overlap / radius (a pair: the smaller radius)
+/// The per-pair constant the batch kernel reads (Hooke's k_n for R*, m*); 0 when unused.
+template <ContactLaw Model>
+double normal_constant(const typename Model::Params& p, double radius_eff, double mass_eff) {
+#if defined(DEMPACK_HAVE_SIMD_PACK)
+  if constexpr (requires { typename Model::Normal; p.normal; })
+    return detail::normal_pair_constant<typename Model::Normal>(p.normal, radius_eff, mass_eff);
+#endif
+  (void)p, (void)radius_eff, (void)mass_eff;
+  return 0.0;
+}
 
-  void merge(const ContactTally& o) noexcept {
-    pairs += o.pairs;
-    walls += o.walls;
-    max_overlap_ratio = std::max(max_overlap_ratio, o.max_overlap_ratio);
-  }
-};
-
-/// What pair k applies to its particles: +force on i, -force on j, and the two torques.
-struct PairOutput {
-  Vec3 force;
-  Vec3 torque_i;
-  Vec3 torque_j;
-};
-
-/// The listed pairs as the force loop reads them (list order; i has the lower id).
-template <class Params>
-struct PairInputs {
-  const std::uint32_t* i;
-  const std::uint32_t* j;
-  const double* reach_squared;   ///< (R_i + R_j + model range)^2, m^2: beyond it the pair does nothing
-  const Params* table;           ///< parameters per material pair
-  const std::uint32_t* param;    ///< pair k uses table[param[k]]
-};
-
-/// Phase (a) for pairs [begin, end). With UpdateHistory false the history is read but not
-/// written (the set-up evaluation, as LIGGGHTS' shearupdate = 0). `reset_when_out_of_reach` is
-/// the default history rule (reset on separation); LIGGGHTS 3.8 mode keeps it until the rebuild.
+/// Phase (a) for pairs [begin, end), one contact at a time with the model's own evaluate(): the
+/// reference, and the path of any model without a batch twin. With UpdateHistory false the
+/// history is read but not written (the set-up evaluation, as LIGGGHTS' shearupdate = 0).
+/// `reset_when_out_of_reach` is the default history rule (reset on separation); LIGGGHTS 3.8 mode
+/// keeps it until the rebuild.
 template <ContactLaw Model, bool UpdateHistory>
-ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,
-                                 typename Model::History* history, PairOutput* out, std::uint8_t* active,
-                                 bool reset_when_out_of_reach, double dt, std::size_t begin,
-                                 std::size_t end) noexcept {
+DEMPACK_FLATTEN ContactTally compute_pair_forces_scalar(const ParticleSystem& p,
+                                                        const PairInputs<typename Model::Params>& in,
+                                                        typename Model::History* history, ForceSlot* out,
+                                                        std::uint8_t* active, bool reset_when_out_of_reach,
+                                                        double dt, std::size_t begin, std::size_t end) noexcept {
   using History = typename Model::History;
   ContactTally tally;
   for (std::size_t k = begin; k < end; ++k) {
@@ -67,9 +63,13 @@ ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typen
     const Vec3 d = p.position[i] - p.position[j];
     const double r2 = d.squaredNorm();
     if (!(r2 < in.reach_squared[k])) {
-      active[k] = 0;
-      if constexpr (UpdateHistory) {
-        if (reset_when_out_of_reach) history[k] = History{};
+      if (active[k]) {   // just left reach (or a fresh list): nothing to add, history reset
+        active[k] = 0;
+        out[in.slot_i[k]] = ForceSlot{Vec3::Zero(), Vec3::Zero()};
+        out[in.slot_j[k]] = ForceSlot{Vec3::Zero(), Vec3::Zero()};
+        if constexpr (UpdateHistory) {
+          if (reset_when_out_of_reach) history[k] = History{};
+        }
       }
       continue;
     }
@@ -83,9 +83,8 @@ ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typen
       History h = history[k];
       f = Model::evaluate(in.table[in.param[k]], g, h);
     }
-    out[k].force = f.force;
-    out[k].torque_i = f.torque_i;
-    out[k].torque_j = f.torque_j;
+    out[in.slot_i[k]] = ForceSlot{f.force, f.torque_i};
+    out[in.slot_j[k]] = ForceSlot{-f.force, f.torque_j};
     active[k] = 1;
     if (f.touching) {
       ++tally.pairs;
@@ -95,11 +94,29 @@ ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typen
   return tally;
 }
 
-/// A particle's pairs, for the gather: CSR over particles (current order); entry = 2 k + role,
-/// role 0 when the particle is the pair's i, 1 when it is j, sorted by the partner's id.
+/// Phase (a) for pairs [begin, end): four at a time where the model has a batch twin (the same
+/// bits as the scalar loop), else one at a time.
+template <ContactLaw Model, bool UpdateHistory>
+ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,
+                                 typename Model::History* history, ForceSlot* out, std::uint8_t* active,
+                                 bool reset_when_out_of_reach, double dt, std::size_t begin, std::size_t end) noexcept {
+#if defined(DEMPACK_HAVE_SIMD_PACK)
+  if constexpr (detail::batched_model<Model>) {
+    if (detail::cpu_has_avx2())
+      return detail::avx2::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, active,
+                                                                     reset_when_out_of_reach, dt, begin, end);
+  }
+#endif
+  return compute_pair_forces_scalar<Model, UpdateHistory>(p, in, history, out, active, reset_when_out_of_reach, dt,
+                                                          begin, end);
+}
+
+/// A particle's pairs, for the gather: CSR over particles (current order), each particle's slots
+/// sorted by the partner's id. Pair k's two slots are slot_i[k] and slot_j[k].
 struct Incidence {
-  std::vector<std::uint32_t> begin;   ///< particles + 1
-  std::vector<std::uint32_t> entry;
+  std::vector<std::uint32_t> begin;    ///< particles + 1: particle q owns slots [begin[q], begin[q + 1])
+  std::vector<std::uint32_t> slot_i;   ///< per pair
+  std::vector<std::uint32_t> slot_j;   ///< per pair
 
   /// Builds it for the pairs (i[k], j[k]); `rank` orders the partners.
   void build(const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j,
@@ -111,7 +128,8 @@ struct Incidence {
       ++begin[j[k] + 1];
     }
     for (std::size_t q = 0; q < n; ++q) begin[q + 1] += begin[q];
-    entry.resize(2 * pairs);
+    // Entries 2k + role, then sorted by partner rank within each particle.
+    std::vector<std::uint32_t> entry(2 * pairs);
     std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
     for (std::size_t k = 0; k < pairs; ++k) {
       const auto kk = static_cast<std::uint32_t>(k);
@@ -127,46 +145,39 @@ struct Incidence {
         entry[t] = e;
       }
     }
+    slot_i.resize(pairs);
+    slot_j.resize(pairs);
+    for (std::size_t s = 0; s < entry.size(); ++s) ((entry[s] & 1u) ? slot_j : slot_i)[entry[s] >> 1] = static_cast<std::uint32_t>(s);
   }
 };
 
-/// Phase (b), pairs: force and torque of particles [begin, end) from their interacting pairs.
-inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const PairOutput* out,
-                               const std::uint8_t* active, std::size_t begin, std::size_t end) noexcept {
+/// Phase (b), pairs: force and torque of particles [begin, end), the sum of their slots in order
+/// (partner id). A pair out of reach holds zeros: adding +0.0 (or -0.0) changes nothing, because a
+/// sum that starts at +0.0 can never be -0.0 (the one value +0.0 would change), so the result is
+/// that of summing the interacting pairs alone, whatever else the list holds.
+inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const ForceSlot* slot, std::size_t begin,
+                               std::size_t end) noexcept {
   for (std::size_t q = begin; q < end; ++q) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t s = inc.begin[q]; s < inc.begin[q + 1]; ++s) {
-      const std::uint32_t e = inc.entry[s], k = e >> 1;
-      if (!active[k]) continue;
-      if (e & 1u) {
-        f -= out[k].force;
-        t += out[k].torque_j;
-      } else {
-        f += out[k].force;
-        t += out[k].torque_i;
-      }
+      f += slot[s].force;
+      t += slot[s].torque;
     }
     p.force[q] = f;
     p.torque[q] = t;
   }
 }
 
-/// The walls of each particle as the loop reads them (current particle order).
-template <class Params>
-struct WallInputs {
-  const Params* table;           ///< parameters per material pair
-  const std::uint32_t* param;    ///< particle q uses table[param[q]] (its material, the wall's)
-  const double* reach;           ///< R_i + model range at the wall, m
-};
-
 /// Phase (b), walls and gravity, added to particles [begin, end) after their pairs. Wall history
-/// is per particle per wall (Box::wall_count slots each); `touched` has bit w set while wall w's
+/// is per particle per wall (wall-major: slot w * stride + q); `touched` has bit w set while wall w's
 /// history may be non-zero, so far walls cost a distance test only. A wall contact's history is
 /// reset as soon as it does not touch (LIGGGHTS primitive walls, in both history modes).
 template <ContactLaw Model, bool UpdateHistory>
-ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs<typename Model::Params>& in,
-                             typename Model::History* history, std::uint8_t* touched, const Vec3& gravity,
-                             double dt, std::size_t begin, std::size_t end) noexcept {
+DEMPACK_FLATTEN ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
+                                                    const WallInputs<typename Model::Params>& in,
+                                                    typename Model::History* history, std::uint8_t* touched,
+                                                    const Vec3& gravity, double dt, std::size_t begin,
+                                                    std::size_t end) noexcept {
   using History = typename Model::History;
   ContactTally tally;
   for (std::size_t q = begin; q < end; ++q) {
@@ -176,7 +187,7 @@ ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs
     for (int w = 0; w < Box::wall_count; ++w) {
       const double distance = box.wall_distance(w, x);
       const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
-      History& h = history[q * Box::wall_count + static_cast<std::size_t>(w)];
+      History& h = history[static_cast<std::size_t>(w) * in.stride + q];
       if (distance > reach) {
         if constexpr (UpdateHistory) {
           if (bits & bit) {
@@ -212,6 +223,21 @@ ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs
     p.force[q] += p.mass[q] * gravity;
   }
   return tally;
+}
+
+/// Phase (b), walls and gravity for particles [begin, end): batched where the model has a twin.
+template <ContactLaw Model, bool UpdateHistory>
+ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs<typename Model::Params>& in,
+                             typename Model::History* history, std::uint8_t* touched, const Vec3& gravity, double dt,
+                             std::size_t begin, std::size_t end) noexcept {
+#if defined(DEMPACK_HAVE_SIMD_PACK)
+  if constexpr (detail::batched_model<Model>) {
+    if (detail::cpu_has_avx2())
+      return detail::avx2::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, gravity, dt, begin,
+                                                                     end);
+  }
+#endif
+  return add_wall_forces_scalar<Model, UpdateHistory>(p, box, in, history, touched, gravity, dt, begin, end);
 }
 
 }  // namespace dempack

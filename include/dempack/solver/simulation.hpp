@@ -12,6 +12,13 @@
 // an order fixed by particle ids (solver/force_loop.hpp). Results are bitwise identical for any
 // thread count, and whether the list is rebuilt every step or only when needed (default history
 // mode; LIGGGHTS 3.8's keep-until-rebuild mode depends on when rebuilds happen, by design).
+//
+// Schedule of a step (run()): each thread owns a block of particles and of list rows (the pairs a
+// particle finds); it computes its rows chunk by chunk and, right after each chunk, finishes the
+// particles whose pairs are all done (gather, walls, gravity, the second half kick and the next
+// step's first half), while their data is in cache. Particles with a pair found by the previous
+// thread wait for the one barrier in the middle of the step. The contact laws of dispatch.hpp run
+// four contacts at a time on CPUs with AVX2 (detail/contact_batch.hpp), with the scalar laws' bits.
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -151,12 +158,16 @@ class Simulation {
         into += std::chrono::duration<double>(now - mark).count();
         mark = now;
       };
+      slots_[t].deferred_end = deferred_end(b, e);
+      bool drifted = false;   // this step's first half already done, at the end of the last step
       for (std::uint64_t s = 0; s < n; ++s) {
         // What decides a rebuild is read before the barrier: the thread that rebuilds changes it.
         const bool forced = rebuild_requested_ || config_.rebuild_every_step;
         const double threshold = trigger_.threshold_squared();
-        verlet_first_half(P, dt, b, e);
-        slots_[t].displacement = trigger_.max_displacement_squared(P.position, b, e);
+        if (!drifted) {
+          verlet_first_half(P, dt, b, e);
+          slots_[t].displacement = trigger_.max_displacement_squared(P.position, b, e);
+        }
         barrier->arrive_and_wait();
         lap(timings().integration_seconds);
         double moved = 0;
@@ -174,19 +185,52 @@ class Simulation {
           }
           barrier->arrive_and_wait();
           if (failed) break;
+          slots_[t].deferred_end = deferred_end(b, e);
           lap(timings().neighbor_seconds);
         }
-        const auto [pb, pe] = detail::thread_block(list_.size());
-        slots_[t].pairs = compute_pair_forces<Model, true>(P, pair_inputs(), history_.data(), pair_out_.data(),
-                                                           active_.data(), reset_out_of_reach(), dt, pb, pe);
+        // Rows [b, e) in chunks: the pairs of a chunk's rows, then the particles of the chunk whose
+        // pairs are all done (found by rows of this thread), to the end of the step while their
+        // data is in cache. The others (near b, with pairs found by the previous thread's rows)
+        // wait for the barrier.
+        // A finished particle also takes the next step's half kick and drift at once (when there
+        // is a next step in this run): the same operations in the same order, while it is in cache.
+        ContactTally pair_tally, wall_tally;
+        const std::size_t d = std::max(b, slots_[t].deferred_end);
+        const bool next = s + 1 < n;
+        double moved_next = 0;
+        const auto finish = [&](std::size_t from, std::size_t to) {
+          gather_pair_forces(P, incidence_, pair_out_.data(), from, to);
+          lap(timings().pair_seconds);
+          wall_tally.merge(add_wall_forces<Model, true>(P, box_, wall_inputs(), wall_history_.data(),
+                                                        wall_touched_.data(), config_.gravity, dt, from, to));
+          lap(timings().wall_seconds);
+          verlet_second_half(P, dt, from, to);
+          if (next) {
+            verlet_first_half(P, dt, from, to);
+            moved_next = std::max(moved_next, trigger_.max_displacement_squared(P.position, from, to));
+          }
+          lap(timings().integration_seconds);
+        };
+        for (std::size_t r0 = b; r0 < e; r0 += chunk_rows) {
+          const std::size_t r1 = std::min(e, r0 + chunk_rows);
+          pair_tally.merge(compute_pair_forces<Model, true>(P, pair_inputs(), history_.data(), pair_out_.data(),
+                                                            active_.data(), reset_out_of_reach(), dt,
+                                                            list_.row_begin(r0), list_.row_begin(r1)));
+          const std::size_t from = std::max(r0, d);
+          if (from < r1) {
+            finish(from, r1);
+          } else {
+            lap(timings().pair_seconds);
+          }
+        }
         barrier->arrive_and_wait();
-        gather_pair_forces(P, incidence_, pair_out_.data(), active_.data(), b, e);
         lap(timings().pair_seconds);
-        slots_[t].walls = add_wall_forces<Model, true>(P, box_, wall_inputs(), wall_history_.data(),
-                                                       wall_touched_.data(), config_.gravity, dt, b, e);
-        lap(timings().wall_seconds);
-        verlet_second_half(P, dt, b, e);
-        lap(timings().integration_seconds);
+        if (b < d) finish(b, std::min(d, e));
+        slots_[t].pairs = pair_tally;
+        slots_[t].walls = wall_tally;
+        // Every thread read the displacements of this step before the last barrier.
+        if (next) slots_[t].displacement = moved_next;
+        drifted = next;
         if (master) ++steps_;
       }
     }
@@ -238,7 +282,7 @@ class Simulation {
         if (distance > wall_reach_[i]) continue;
         const ContactGeometry g = wall_geometry(Box::wall_normal(w), distance, p.radius[i], p.mass[i], p.velocity[i],
                                                 p.omega[i], config_.dt);
-        History h = wall_history_[i * Box::wall_count + static_cast<std::size_t>(w)];
+        History h = wall_history_[static_cast<std::size_t>(w) * p.size() + i];
         const PairForce pf = Model::evaluate(flat_params_[wall_param_[i]], g, h);
         if (pf.touching) f(i, -1L - w, pf);
       }
@@ -365,6 +409,12 @@ class Simulation {
       pj[k] = index_of_id(id_j[k]);
       if (!(rank[pi[k]] < rank[pj[k]])) throw std::runtime_error("read_state: a pair is not ordered by id");
     }
+    VerletList list;
+    try {
+      list.assign(std::move(pi), std::move(pj), static_cast<std::size_t>(n));
+    } catch (const std::invalid_argument&) {
+      throw std::runtime_error("read_state: the pairs are not in the list's row order");
+    }
     // Everything checked: commit.
     particles_ = std::move(p);
     rank_ = rank;
@@ -373,7 +423,7 @@ class Simulation {
     diagnostics_.contacts = tally;
     wall_touched_ = std::move(touched);
     wall_history_ = std::move(wall_history);
-    list_.assign(std::move(pi), std::move(pj));
+    list_ = std::move(list);
     history_ = std::move(history);
     list_skin_ = skin;
     config_.skin = skin;   // the skin is part of the state: it decides when rebuilds happen
@@ -419,9 +469,22 @@ class Simulation {
 
   struct alignas(64) Slot {
     double displacement = 0;
+    std::size_t deferred_end = 0;
     ContactTally pairs;
     ContactTally walls;
   };
+
+  /// Rows per chunk of the fused force loop (a few tens of kilobytes of pair data, in cache).
+  static constexpr std::size_t chunk_rows = 256;
+
+  /// End of the block [b, e)'s leading particles with a pair found by a row before b (another
+  /// thread's): their forces are complete only after the barrier.
+  std::size_t deferred_end(std::size_t b, std::size_t e) const noexcept {
+    std::size_t d = b;
+    for (std::size_t q = b; q < e; ++q)
+      if (first_row_[q] < b) d = q + 1;
+    return d;
+  }
 
   SolverTimings& timings() noexcept { return diagnostics_.timings; }
 
@@ -502,10 +565,12 @@ class Simulation {
     const std::size_t n = p.size();
     wall_param_.resize(n);
     wall_reach_.resize(n);
+    wall_constant_.resize(n);
     for (std::size_t q = 0; q < n; ++q) {
       const Params& prm = table_(p.material[q], wall_material_);
       wall_param_[q] = param_index(p.material[q], wall_material_);
       wall_reach_[q] = p.radius[q] + Model::range(prm, p.radius[q], 0.0);
+      wall_constant_[q] = normal_constant<Model>(prm, p.radius[q], p.mass[q]);   // a wall: R* = R_i, m* = m_i
     }
   }
 
@@ -515,19 +580,33 @@ class Simulation {
     const std::size_t pairs = list_.size();
     reach_squared_.resize(pairs);
     pair_param_.resize(pairs);
+    radius_eff_.resize(pairs);
+    mass_eff_.resize(pairs);
+    pair_constant_.resize(pairs);
     std::vector<std::uint32_t> rank_i(pairs), rank_j(pairs);
     for (std::size_t k = 0; k < pairs; ++k) {
       const std::uint32_t i = list_.i()[k], j = list_.j()[k];
       const double r = reach(i, j);
       reach_squared_[k] = r * r;
       pair_param_[k] = param_index(p.material[i], p.material[j]);
+      // As pair_geometry() computes them, so that the batch kernel sees the same bits.
+      radius_eff_[k] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      mass_eff_[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      pair_constant_[k] = normal_constant<Model>(flat_params_[pair_param_[k]], radius_eff_[k], mass_eff_[k]);
       rank_i[k] = rank_[i];
       rank_j[k] = rank_[j];
     }
     key_index_.build(rank_i, rank_j, p.size());
     incidence_.build(list_.i(), list_.j(), rank_);
-    pair_out_.assign(pairs, PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
-    active_.assign(pairs, 0);
+    // The first row that finds a pair of q (rows find partners of higher index only).
+    first_row_.resize(p.size());
+    for (std::size_t q = 0; q < p.size(); ++q) first_row_[q] = static_cast<std::uint32_t>(q);
+    for (std::size_t k = 0; k < pairs; ++k) {
+      const std::uint32_t a = std::min(list_.i()[k], list_.j()[k]), c = std::max(list_.i()[k], list_.j()[k]);
+      first_row_[c] = std::min(first_row_[c], a);
+    }
+    pair_out_.assign(2 * pairs, ForceSlot{Vec3::Zero(), Vec3::Zero()});
+    active_.assign(pairs, 1);   // "was in reach": the first evaluation resets what is out of reach
     diagnostics_.listed_pairs = pairs;
   }
 
@@ -536,6 +615,15 @@ class Simulation {
     std::vector<T> out(v.size());
     for (std::size_t k = 0; k < order.size(); ++k)
       for (std::size_t c = 0; c < block; ++c) out[k * block + c] = v[order[k] * block + c];
+    v.swap(out);
+  }
+
+  /// Wall history is wall-major (w * N + q): each wall's slice follows the particle order.
+  void permute_walls(std::vector<History>& v, const std::vector<std::uint32_t>& order) {
+    const std::size_t n = order.size();
+    std::vector<History> out(v.size());
+    for (std::size_t w = 0; w < static_cast<std::size_t>(Box::wall_count); ++w)
+      for (std::size_t k = 0; k < n; ++k) out[w * n + k] = v[w * n + order[k]];
     v.swap(out);
   }
 
@@ -563,7 +651,7 @@ class Simulation {
     p.permute(order);
     permute_vector(rank_, order);
     permute_vector(wall_touched_, order);
-    permute_vector(wall_history_, order, Box::wall_count);
+    permute_walls(wall_history_, order);
     refresh_wall_inputs();
     list_skin_ = config_.skin;
     list_.build(grid_, p.position, rank_, cell_edge_,
@@ -605,10 +693,13 @@ class Simulation {
     return static_cast<std::uint32_t>(a * table_.size() + b);
   }
   PairInputs<Params> pair_inputs() const noexcept {
-    return {list_.i().data(), list_.j().data(), reach_squared_.data(), flat_params_.data(), pair_param_.data()};
+    return {list_.i().data(), list_.j().data(), reach_squared_.data(), flat_params_.data(), pair_param_.data(),
+            radius_eff_.data(), mass_eff_.data(), pair_constant_.data(), incidence_.slot_i.data(),
+            incidence_.slot_j.data(), table_.size() == 1};
   }
   WallInputs<Params> wall_inputs() const noexcept {
-    return {flat_params_.data(), wall_param_.data(), wall_reach_.data()};
+    return {flat_params_.data(), wall_param_.data(), wall_reach_.data(), wall_constant_.data(), table_.size() == 1,
+            particles_.size()};
   }
 
   void evaluate_initial_forces() {
@@ -619,12 +710,13 @@ class Simulation {
     {
       const auto t = static_cast<std::size_t>(detail::thread_index());
       const auto [pb, pe] = detail::thread_block(list_.size());
-      slots[t].pairs = compute_pair_forces<Model, false>(particles_, pair_inputs(), history_.data(), pair_out_.data(),
+      // The scalar loops: the same bits as the batched ones, and one evaluation needs no speed.
+      slots[t].pairs = compute_pair_forces_scalar<Model, false>(particles_, pair_inputs(), history_.data(), pair_out_.data(),
                                                          active_.data(), reset_out_of_reach(), config_.dt, pb, pe);
       DEMPACK_OMP(omp barrier)
       const auto [b, e] = detail::thread_block(np);
-      gather_pair_forces(particles_, incidence_, pair_out_.data(), active_.data(), b, e);
-      slots[t].walls = add_wall_forces<Model, false>(particles_, box_, wall_inputs(), wall_history_.data(),
+      gather_pair_forces(particles_, incidence_, pair_out_.data(), b, e);
+      slots[t].walls = add_wall_forces_scalar<Model, false>(particles_, box_, wall_inputs(), wall_history_.data(),
                                                      wall_touched_.data(), config_.gravity, config_.dt, b, e);
     }
     collect_tally(slots);
@@ -702,13 +794,18 @@ class Simulation {
   std::vector<double> reach_squared_;
   std::vector<Params> flat_params_;            ///< table_ flattened: (a, b) at a * materials + b
   std::vector<std::uint32_t> pair_param_;
+  std::vector<double> radius_eff_;             ///< per listed pair, m
+  std::vector<double> mass_eff_;               ///< per listed pair, kg
+  std::vector<double> pair_constant_;          ///< per listed pair (Hooke k_n), see normal_constant
   std::vector<History> history_;               ///< per listed pair
-  std::vector<PairOutput> pair_out_;
+  std::vector<ForceSlot> pair_out_;            ///< two per listed pair, in gather order
   std::vector<std::uint8_t> active_;
-  std::vector<History> wall_history_;          ///< per particle per wall
+  std::vector<std::uint32_t> first_row_;        ///< per particle: the lowest row with one of its pairs
+  std::vector<History> wall_history_;          ///< per wall per particle: w * N + q
   std::vector<std::uint8_t> wall_touched_;
   std::vector<std::uint32_t> wall_param_;
   std::vector<double> wall_reach_;
+  std::vector<double> wall_constant_;
 
   std::vector<Slot> slots_;
   SimulationDiagnostics diagnostics_;

@@ -1,0 +1,201 @@
+#pragma once
+// The beds `dempack bench` (and bench/bench_*.cpp) time the solver on: the paper's case (Tayeb et
+// al. 2015: 4500 monosized 75 um iron spheres in a 6 mm x 6 mm box of six walls).
+//   dilute: the contact-free start at porosity 0.75, placed at random (seeded, portable);
+//   dense:  that bed settled under gravity and saved as text (data/dense_bed_4500.txt), made by
+//           `dempack bench --make-dense-bed FILE` with make_dense_bed() below.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <dempack/contact/dispatch.hpp>
+#include <dempack/core/error.hpp>
+#include <dempack/core/material.hpp>
+#include <dempack/core/particle_system.hpp>
+#include <dempack/io/packing_reader.hpp>
+#include <dempack/setup/random.hpp>
+#include <dempack/solver/simulation.hpp>
+#include <dempack/walls/box.hpp>
+
+namespace dempack::bench {
+
+/// The paper's case.
+struct PaperCase {
+  std::size_t count = 4500;
+  double radius = 75e-6;           ///< m
+  double side = 6e-3;              ///< box edge in x and y, m
+  double porosity = 0.75;          ///< of the box at the start: fixes the box height
+  double gap_fraction = 0.01;      ///< minimum surface gap at the start, fraction of the diameter
+
+  /// Box height H = V_solid / ((1 - porosity) side^2): 0.884 mm for the paper's numbers.
+  double height() const {
+    const double solid = static_cast<double>(count) * 4.0 / 3.0 * pi * radius * radius * radius;
+    return solid / ((1.0 - porosity) * side * side);
+  }
+  Box box() const { return Box{Vec3::Zero(), Vec3(side, side, height())}; }
+};
+
+struct Bed {
+  ParticleSystem particles;
+  Box box;
+};
+
+/// Contact-free random placement of the paper's case (random sequential addition with a bucket
+/// grid), at rest, ids 0..N-1 in placement order. Same seed, same bed, on every platform.
+inline Bed dilute_bed(const Material& m, std::uint64_t seed = 1, const PaperCase& c = {}) {
+  Bed bed{ParticleSystem{}, c.box()};
+  const double r = c.radius, gap = c.gap_fraction * 2 * r;
+  const double reach = 2 * r + gap;
+  Rng rng(seed);
+  std::map<std::array<long, 3>, std::vector<std::size_t>> buckets;
+  const auto key = [&](const Vec3& x) {
+    return std::array<long, 3>{static_cast<long>(std::floor(x.x() / reach)), static_cast<long>(std::floor(x.y() / reach)),
+                               static_cast<long>(std::floor(x.z() / reach))};
+  };
+  const Vec3 lo = bed.box.lo + Vec3::Constant(r + gap), hi = bed.box.hi - Vec3::Constant(r + gap);
+  std::size_t attempts = 0;
+  while (bed.particles.size() < c.count) {
+    if (++attempts > 1000 * c.count) throw std::runtime_error("dilute bed: could not place every sphere");
+    const Vec3 x(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z()));
+    const auto k = key(x);
+    bool free = true;
+    for (long dx = -1; dx <= 1 && free; ++dx)
+      for (long dy = -1; dy <= 1 && free; ++dy)
+        for (long dz = -1; dz <= 1 && free; ++dz) {
+          const auto it = buckets.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == buckets.end()) continue;
+          for (std::size_t q : it->second)
+            if ((bed.particles.position[q] - x).norm() < reach) free = false;
+        }
+    if (!free) continue;
+    buckets[k].push_back(bed.particles.size());
+    bed.particles.add(x, r, m);
+  }
+  return bed;
+}
+
+/// Reads a bed: text, one sphere per line `x y z r` or `id x y z r` (m), '#' comments, the box
+/// from `box` or from a `# box xlo xhi ylo yhi zlo zhi` line. The spheres start at rest.
+inline Bed read_bed(const std::filesystem::path& file, const Material& m, std::optional<Box> box = std::nullopt) {
+  io::PackingReadOptions o;
+  o.box = box;
+  const io::PackingSource src = io::read_packing_file(file, o);
+  Bed bed{ParticleSystem{}, src.packing.box};
+  for (std::size_t k = 0; k < src.packing.size(); ++k) {
+    bed.particles.add(src.packing.position[k], src.packing.radius[k], m);
+    bed.particles.id.back() = src.packing.id[k];
+  }
+  return bed;
+}
+
+/// Writes a bed as text: a comment header, the box line, then `id x y z r` with 17 digits.
+inline void write_bed(const std::filesystem::path& file, const Bed& bed, const std::string& comment) {
+  std::ofstream os(file);
+  if (!os) throw InputError("--make-dense-bed", file.string(), "cannot be written");
+  os << "# " << comment << "\n";
+  os << "# id x y z r (m), at rest\n";
+  os << std::setprecision(17);
+  os << "# box " << bed.box.lo.x() << " " << bed.box.hi.x() << " " << bed.box.lo.y() << " " << bed.box.hi.y() << " "
+     << bed.box.lo.z() << " " << bed.box.hi.z() << "\n";
+  // In id order, so that the file does not depend on the solver's internal order.
+  std::vector<std::size_t> by_id(bed.particles.size());
+  for (std::size_t q = 0; q < bed.particles.size(); ++q) by_id[q] = q;
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return bed.particles.id[a] < bed.particles.id[b]; });
+  for (std::size_t q : by_id) {
+    const Vec3& x = bed.particles.position[q];
+    os << bed.particles.id[q] << " " << x.x() << " " << x.y() << " " << x.z() << " " << bed.particles.radius[q] << "\n";
+  }
+  if (!os) throw std::runtime_error("write_bed: writing " + file.string() + " failed");
+}
+
+/// Where the dense bed lives: $DEMPACK_DATA_DIR, else data/ of the source tree (found from the
+/// program: build/<preset>/bin/../../../data), else ./data.
+inline std::optional<std::filesystem::path> find_dense_bed(const std::string& name = "dense_bed_4500.txt") {
+  std::vector<std::filesystem::path> dirs;
+  if (const char* env = std::getenv("DEMPACK_DATA_DIR")) dirs.emplace_back(env);
+#ifdef DEMPACK_SOURCE_DIR
+  dirs.emplace_back(std::filesystem::path(DEMPACK_SOURCE_DIR) / "data");
+#endif
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path() / ".." / ".." / ".." / "data");
+  dirs.emplace_back("data");
+  for (const auto& d : dirs)
+    if (std::filesystem::is_regular_file(d / name, ec)) return std::filesystem::weakly_canonical(d / name, ec);
+  return std::nullopt;
+}
+
+/// Mean speed (m/s).
+inline double mean_speed(const ParticleSystem& p) {
+  double s = 0;
+  for (const auto& v : p.velocity) s += v.norm();
+  return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+}
+
+/// One stage of the settling protocol.
+struct SettleStage {
+  double young_modulus;   ///< Pa
+  double restitution;
+  double dt;              ///< s
+  std::uint64_t max_steps;
+  double stop_mean_speed; ///< m/s: the stage ends early below it (0: never)
+};
+
+/// The dense bed: the dilute paper case settled under gravity in stages. A softened material
+/// (Y / 1000, e = 0.3) with a 25x larger step does the fall and most of the settling; three
+/// stages stiffen it by 10x each (the overlaps shrink to the real ones without a kick); the last
+/// is Table 1 iron at dt = 1e-8 s. Velocities are then zeroed. Progress goes to `log`.
+inline Bed make_dense_bed(std::uint64_t seed, std::ostream& log, int threads_hint = 0) {
+  (void)threads_hint;
+  const Material iron = Material::table1_iron();
+  Bed bed = dilute_bed(iron, seed);
+  const std::vector<SettleStage> stages = {
+      {iron.young_modulus * 1e-3, 0.3, 2.5e-7, 400000, 2e-4},
+      {iron.young_modulus * 1e-2, 0.3, 8e-8, 20000, 0},
+      {iron.young_modulus * 1e-1, 0.3, 2.5e-8, 20000, 0},
+      {iron.young_modulus, iron.restitution, 1e-8, 30000, 0},
+  };
+  for (const SettleStage& st : stages) {
+    Material m = iron;
+    m.young_modulus = st.young_modulus;
+    m.restitution = st.restitution;
+    // Masses follow the (unchanged) density; only the contact stiffness and damping change.
+    SimulationConfig config;
+    config.dt = st.dt;
+    Simulation<HertzModel> sim({m}, 0, bed.particles, bed.box, config);
+    std::uint64_t done = 0;
+    const std::uint64_t chunk = 10000;
+    while (done < st.max_steps) {
+      const std::uint64_t n = std::min(chunk, st.max_steps - done);
+      sim.run(n);
+      done += n;
+      const double v = mean_speed(sim.particles());
+      log << "  Y = " << st.young_modulus << " Pa, dt = " << st.dt << " s: step " << done << ", t = " << sim.time()
+          << " s, mean speed " << v << " m/s, contacts " << sim.diagnostics().contacts.pairs << " + "
+          << sim.diagnostics().contacts.walls << " walls, max overlap/R " << sim.diagnostics().contacts.max_overlap_ratio
+          << "\n";
+      if (st.stop_mean_speed > 0 && v < st.stop_mean_speed) break;
+    }
+    bed.particles = sim.particles();
+  }
+  for (auto& v : bed.particles.velocity) v.setZero();
+  for (auto& w : bed.particles.omega) w.setZero();
+  for (auto& f : bed.particles.force) f.setZero();
+  for (auto& t : bed.particles.torque) t.setZero();
+  return bed;
+}
+
+}  // namespace dempack::bench

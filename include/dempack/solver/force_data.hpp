@@ -1,0 +1,59 @@
+#pragma once
+// What the force loop reads and writes per pair and per wall contact (solver/force_loop.hpp).
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+#include <dempack/core/vec3.hpp>
+
+namespace dempack {
+
+/// Contacts seen by one force evaluation.
+struct ContactTally {
+  std::uint64_t pairs = 0;          ///< touching particle pairs
+  std::uint64_t walls = 0;          ///< touching particle-wall contacts
+  double max_overlap_ratio = 0;     ///< max overlap / radius (a pair: the smaller radius)
+
+  void merge(const ContactTally& o) noexcept {
+    pairs += o.pairs;
+    walls += o.walls;
+    max_overlap_ratio = std::max(max_overlap_ratio, o.max_overlap_ratio);
+  }
+};
+
+/// What one side of a pair applies to its particle: the force and the torque on it. Pair k writes
+/// two slots, (force, torque_i) for i and (-force, torque_j) for j, placed where the particles'
+/// gathers read them in order (Incidence): the gather then streams through memory.
+struct ForceSlot {
+  Vec3 force;    ///< N
+  Vec3 torque;   ///< N m
+};
+
+/// The listed pairs as the force loop reads them (list order; i has the lower id).
+template <class Params>
+struct PairInputs {
+  const std::uint32_t* i;
+  const std::uint32_t* j;
+  const double* reach_squared;   ///< (R_i + R_j + model range)^2, m^2: beyond it the pair does nothing
+  const Params* table;           ///< parameters per material pair
+  const std::uint32_t* param;    ///< pair k uses table[param[k]]
+  const double* radius_eff;      ///< R* of pair k, m (as pair_geometry computes it)
+  const double* mass_eff;        ///< m* of pair k, kg
+  const double* constant;        ///< the normal law's per-pair constant (Hooke k_n), or 0
+  const std::uint32_t* slot_i;   ///< where pair k's contribution to i goes (ForceSlot index)
+  const std::uint32_t* slot_j;   ///< where its contribution to j goes
+  bool uniform;                  ///< every pair uses table[0] (one material)
+};
+
+/// The walls of each particle as the loop reads them (current particle order).
+template <class Params>
+struct WallInputs {
+  const Params* table;           ///< parameters per material pair
+  const std::uint32_t* param;    ///< particle q uses table[param[q]] (its material, the wall's)
+  const double* reach;           ///< R_i + model range at the wall, m
+  const double* constant;        ///< the normal law's per-contact constant at a wall (Hooke k_n), or 0
+  bool uniform;                  ///< every particle uses table[param[0]] (one material)
+  std::size_t stride;            ///< wall history of particle q, wall w at w * stride + q
+};
+
+}  // namespace dempack
