@@ -35,7 +35,9 @@ namespace {
 void bench_help() {
   std::cout << "usage: dempack bench [flags]        times the solver; prints one JSON object\n"
                "  --state dense|dilute|FILE   the bed (default dense: data/dense_bed_4500.txt, the paper's\n"
-               "                              4500 x 75 um settled; dilute: its contact-free start at\n"
+               "                              4500 x 75 um settled; with --model hooke the same case\n"
+               "                              settled under Hooke, data/dense_bed_4500_hooke.txt;\n"
+               "                              dilute: its contact-free start at\n"
                "                              porosity 0.75; FILE: one sphere per line, `x y z r` or\n"
                "                              `id x y z r` in m, '#' comments). Every sphere starts at rest\n"
                "                              with empty contact history.\n"
@@ -48,7 +50,8 @@ void bench_help() {
                "  --skin M                    Verlet skin, m (default 0: automatic, 0.2 x smallest radius)\n"
                "  --seed N                    seed of the dilute placement (default 1)\n"
                "  --make-dense-bed FILE       settle the dilute paper case (softened stiffness, larger dt,\n"
-               "                              then stiffened to Table 1 iron) and write it to FILE\n";
+               "                              then stiffened to Table 1 iron) and write it to FILE;\n"
+               "                              --model hooke settles it under Hooke instead of Hertz\n";
 }
 
 std::string hex(std::uint64_t v) {
@@ -130,15 +133,20 @@ int run_bench(const std::vector<std::string>& argv) {
   if (a.has("--make-dense-bed")) {
     const std::string file = a.text("--make-dense-bed", "");
     if (file.empty()) throw InputError("--make-dense-bed", file, "needs a file name");
-    for (const char* f : {"--state", "--model", "--cohesion", "--steps", "--dt", "--skin", "--box"})
+    for (const char* f : {"--state", "--cohesion", "--steps", "--dt", "--skin", "--box"})
       if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --make-dense-bed");
+    const std::string law = a.text("--model", "hertz");
+    if (law != "hertz" && law != "hooke") throw InputError("--model", law, "unknown name (hertz or hooke)");
     const auto start = std::chrono::steady_clock::now();
-    const bench::Bed bed = bench::make_dense_bed(static_cast<std::uint64_t>(seed), std::cerr);
+    const bench::Bed bed = law == "hooke" ? bench::make_dense_bed<HookeModel>(static_cast<std::uint64_t>(seed), std::cerr)
+                                          : bench::make_dense_bed<HertzModel>(static_cast<std::uint64_t>(seed), std::cerr);
     bench::write_bed(file, bed,
-                     "dense bed: the paper's case (4500 x 75 um Table 1 iron, 6 x 6 mm box) settled by `dempack bench "
-                     "--make-dense-bed` (seed " + std::to_string(seed) + ", dempack " + std::string(version_string) + ")");
+                     "dense bed: the paper's case (4500 x 75 um Table 1 iron, 6 x 6 mm box) settled under " + law +
+                         " by `dempack bench --make-dense-bed FILE --model " + law + "` (seed " + std::to_string(seed) +
+                         ", dempack " + std::string(version_string) + ")");
     json::Value out{json::Object{}};
     out.set("dense_bed", file);
+    out.set("model", law);
     out.set("particles", bed.particles.size());
     out.set("seed", seed);
     out.set("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -178,11 +186,13 @@ int run_bench(const std::vector<std::string>& argv) {
   if (state == "dilute") {
     bed = bench::dilute_bed(iron, static_cast<std::uint64_t>(seed));
   } else if (state == "dense") {
-    const auto found = bench::find_dense_bed();
+    // The bed settled under the chosen normal law (see bench_beds.hpp).
+    const std::string name = model == "hooke" ? "dense_bed_4500_hooke.txt" : "dense_bed_4500.txt";
+    const auto found = bench::find_dense_bed(name);
     if (!found)
       throw InputError("--state", "dense",
-                       "data/dense_bed_4500.txt not found (set DEMPACK_DATA_DIR, or make it with "
-                       "`dempack bench --make-dense-bed FILE` and pass --state FILE)");
+                       "data/" + name + " not found (set DEMPACK_DATA_DIR, or make it with `dempack bench "
+                       "--make-dense-bed FILE --model " + model + "` and pass --state FILE)");
     state_file = found->string();
     bed = bench::read_bed(*found, iron);
   } else {

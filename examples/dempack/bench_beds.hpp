@@ -157,8 +157,12 @@ struct SettleStage {
 /// The dense bed: the dilute paper case settled under gravity in stages. A softened material
 /// (Y / 1000, e = 0.3) with a 25x larger step does the fall and most of the settling; three
 /// stages stiffen it by 10x each (the overlaps shrink to the real ones without a kick); the last
-/// is Table 1 iron at dt = 1e-8 s. Velocities are then zeroed. Progress goes to `log`.
-inline Bed make_dense_bed(std::uint64_t seed, std::ostream& log, int threads_hint = 0) {
+/// is Table 1 iron at dt = 1e-8 s. Velocities are then zeroed. Progress goes to `log`. `Model`
+/// is the law the bed settles under (HertzModel for data/dense_bed_4500.txt, HookeModel for
+/// data/dense_bed_4500_hooke.txt: Hooke's stiffness at these overlaps is far above Hertz's, so a
+/// Hertz-settled bed is not at rest under Hooke).
+template <class Model = HertzModel>
+Bed make_dense_bed(std::uint64_t seed, std::ostream& log, int threads_hint = 0) {
   (void)threads_hint;
   const Material iron = Material::table1_iron();
   Bed bed = dilute_bed(iron, seed);
@@ -175,7 +179,7 @@ inline Bed make_dense_bed(std::uint64_t seed, std::ostream& log, int threads_hin
     // Masses follow the (unchanged) density; only the contact stiffness and damping change.
     SimulationConfig config;
     config.dt = st.dt;
-    Simulation<HertzModel> sim({m}, 0, bed.particles, bed.box, config);
+    Simulation<Model> sim({m}, 0, bed.particles, bed.box, config);
     std::uint64_t done = 0;
     const std::uint64_t chunk = 10000;
     while (done < st.max_steps) {

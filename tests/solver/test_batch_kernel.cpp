@@ -244,8 +244,14 @@ void check_walls(const Options& o, std::uint64_t seed) {
     reach.push_back(r + Model::range(table[idx], r, 0.0));
     constant.push_back(normal_constant<Model>(table[idx], r, p.mass.back()));
   }
+  // Candidate walls as a list build with a 2 um skin marks them; a few particles with none.
+  std::vector<std::uint8_t> candidates(static_cast<std::size_t>(n), 0);
+  for (std::size_t q = 0; q < candidates.size(); ++q)
+    for (int w = 0; w < Box::wall_count; ++w)
+      if (q % 50 != 7 && !(box.wall_distance(w, p.position[q]) > reach[q] + 2e-6))
+        candidates[q] = static_cast<std::uint8_t>(candidates[q] | (1u << w));
   const WallInputs<typename Model::Params> in{table.data(), param.data(), reach.data(), constant.data(),
-                                              mats.size() == 1, static_cast<std::size_t>(n)};
+                                              mats.size() == 1, static_cast<std::size_t>(n), candidates.data()};
   const auto start = random_history<History>(n * Box::wall_count, seed + 3);
   std::vector<std::uint8_t> touched0(static_cast<std::size_t>(n));
   for (auto& t : touched0) t = static_cast<std::uint8_t>(rng.next() & 63u);

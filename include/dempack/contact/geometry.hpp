@@ -34,7 +34,7 @@ inline ContactGeometry pair_geometry(const Vec3& d, double r, double ri, double 
                                      const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
                                      double dt) noexcept {
   ContactGeometry g;
-  g.normal = d / r;
+  g.normal = d * (1.0 / r);   // one division, not three (the batch kernel's throughput is in its divider)
   g.distance = r;
   g.overlap = ri + rj - r;
   g.radius_i = ri;

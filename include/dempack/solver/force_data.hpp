@@ -54,6 +54,10 @@ struct WallInputs {
   const double* constant;        ///< the normal law's per-contact constant at a wall (Hooke k_n), or 0
   bool uniform;                  ///< every particle uses table[param[0]] (one material)
   std::size_t stride;            ///< wall history of particle q, wall w at w * stride + q
+  /// Bit w set: wall w may come within reach of particle q before the next list build (it was
+  /// within reach + skin at the last build; a particle moves less than skin / 2 in between). The
+  /// loops test only these walls: in a thin bed most particles touch no wall.
+  const std::uint8_t* candidates;
 };
 
 }  // namespace dempack

@@ -17,6 +17,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <dempack/contact/concepts.hpp>
 #include <dempack/contact/geometry.hpp>
 #include <dempack/core/particle_system.hpp>
@@ -157,6 +161,27 @@ struct Incidence {
 /// that of summing the interacting pairs alone, whatever else the list holds.
 inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const ForceSlot* slot, std::size_t begin,
                                std::size_t end) noexcept {
+#if defined(__SSE2__)
+  // The same component-wise sums, two components per instruction: a slot is six doubles
+  // (fx fy | fz tx | ty tz).
+  static_assert(sizeof(ForceSlot) == 6 * sizeof(double));
+  const double* const base = slot[0].force.data();
+  for (std::size_t q = begin; q < end; ++q) {
+    __m128d a = _mm_setzero_pd(), b = _mm_setzero_pd(), c = _mm_setzero_pd();
+    for (std::uint32_t s = inc.begin[q]; s < inc.begin[q + 1]; ++s) {
+      const double* x = base + 6 * static_cast<std::size_t>(s);
+      a = _mm_add_pd(a, _mm_loadu_pd(x));
+      b = _mm_add_pd(b, _mm_loadu_pd(x + 2));
+      c = _mm_add_pd(c, _mm_loadu_pd(x + 4));
+    }
+    double* f = p.force[q].data();
+    double* t = p.torque[q].data();
+    _mm_storeu_pd(f, a);
+    _mm_store_sd(f + 2, b);
+    _mm_storeh_pd(t, b);
+    _mm_storeu_pd(t + 1, c);
+  }
+#else
   for (std::size_t q = begin; q < end; ++q) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t s = inc.begin[q]; s < inc.begin[q + 1]; ++s) {
@@ -166,12 +191,14 @@ inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const Fo
     p.force[q] = f;
     p.torque[q] = t;
   }
+#endif
 }
 
 /// Phase (b), walls and gravity, added to particles [begin, end) after their pairs. Wall history
 /// is per particle per wall (wall-major: slot w * stride + q); `touched` has bit w set while wall w's
-/// history may be non-zero, so far walls cost a distance test only. A wall contact's history is
-/// reset as soon as it does not touch (LIGGGHTS primitive walls, in both history modes).
+/// history may be non-zero; only the candidate walls of a particle (WallInputs::candidates) are
+/// tested. A wall contact's history is reset as soon as it does not touch (LIGGGHTS primitive
+/// walls, in both history modes).
 template <ContactLaw Model, bool UpdateHistory>
 DEMPACK_FLATTEN ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
                                                     const WallInputs<typename Model::Params>& in,
@@ -184,10 +211,12 @@ DEMPACK_FLATTEN ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box
     const Vec3 x = p.position[q];
     const double reach = in.reach[q];
     std::uint8_t bits = touched[q];
+    const unsigned candidates = in.candidates[q];
     for (int w = 0; w < Box::wall_count; ++w) {
-      const double distance = box.wall_distance(w, x);
       const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
       History& h = history[static_cast<std::size_t>(w) * in.stride + q];
+      // A wall that is not a candidate is out of reach (no distance needed).
+      const double distance = (candidates & bit) ? box.wall_distance(w, x) : reach + 1.0;
       if (distance > reach) {
         if constexpr (UpdateHistory) {
           if (bits & bit) {

@@ -431,6 +431,7 @@ class Simulation {
     refresh_wall_inputs();
     refresh_pairs();
     trigger_.reset(reference, list_skin_);
+    refresh_wall_candidates(reference);
   }
 
   /// FNV-1a (64 bit) of the bytes (little endian) of every position, velocity and angular
@@ -574,6 +575,17 @@ class Simulation {
     }
   }
 
+  /// The walls each particle may reach before the next list build: within reach + skin of the
+  /// positions the skin check measures from (a particle moves less than skin / 2 from them).
+  void refresh_wall_candidates(const std::vector<Vec3>& reference) {
+    const std::size_t n = reference.size();
+    wall_candidates_.assign(n, 0);
+    for (std::size_t q = 0; q < n; ++q)
+      for (int w = 0; w < Box::wall_count; ++w)
+        if (!(box_.wall_distance(w, reference[q]) > wall_reach_[q] + list_skin_))
+          wall_candidates_[q] = static_cast<std::uint8_t>(wall_candidates_[q] | (1u << w));
+  }
+
   /// Per-pair constants, key order and incidence of the current list.
   void refresh_pairs() {
     const auto& p = particles_;
@@ -659,6 +671,7 @@ class Simulation {
     refresh_pairs();
     carry_over(old, key_index_, history_, list_.size());
     trigger_.reset(p.position, list_skin_);
+    refresh_wall_candidates(p.position);
 #ifdef DEMPACK_CHECK_NEIGHBORS
     check_list_against_brute_force();
 #endif
@@ -699,7 +712,7 @@ class Simulation {
   }
   WallInputs<Params> wall_inputs() const noexcept {
     return {flat_params_.data(), wall_param_.data(), wall_reach_.data(), wall_constant_.data(), table_.size() == 1,
-            particles_.size()};
+            particles_.size(), wall_candidates_.data()};
   }
 
   void evaluate_initial_forces() {
@@ -806,6 +819,7 @@ class Simulation {
   std::vector<std::uint32_t> wall_param_;
   std::vector<double> wall_reach_;
   std::vector<double> wall_constant_;
+  std::vector<std::uint8_t> wall_candidates_;  ///< per particle: bit w = wall w may come within reach
 
   std::vector<Slot> slots_;
   SimulationDiagnostics diagnostics_;

@@ -21,12 +21,16 @@ struct Hertz {
     double shear_eff;            ///< G*, Pa
     double damping_factor;       ///< -2 sqrt(5/6) beta >= 0
     double tangential_factor;    ///< damping_factor, or 0 with tangential_damping off
+    /// tangential_factor sqrt(S_t / S_n) = tangential_factor sqrt(4 G* / Y*): gamma_t from the root
+    /// of gamma_n (one square root fewer per contact; the same value to rounding)
+    double tangential_root_factor;
     bool limit_force;
   };
 
   static Params make(const PairProperties& pp, const ContactOptions& o) {
     const double c = -2.0 * std::sqrt(5.0 / 6.0) * pp.beta;
-    return {pp.young_eff, pp.shear_eff, c, o.tangential_damping ? c : 0.0, o.limit_force};
+    const double ct = o.tangential_damping ? c : 0.0;
+    return {pp.young_eff, pp.shear_eff, c, ct, ct * std::sqrt(4.0 * pp.shear_eff / pp.young_eff), o.limit_force};
   }
 
   static NormalResult evaluate(const Params& p, const ContactGeometry& g) noexcept {
@@ -36,8 +40,9 @@ struct Hertz {
     NormalResult r;
     r.kn = (4.0 / 3.0) * p.young_eff * s;
     r.kt = st;
-    r.gamma_t = p.tangential_factor * std::sqrt(st * g.mass_eff);
-    const double gamma_n = p.damping_factor * std::sqrt(sn * g.mass_eff);
+    const double root = std::sqrt(sn * g.mass_eff);   // sqrt(S_n m*); sqrt(S_t m*) = sqrt(4 G*/Y*) root
+    r.gamma_t = p.tangential_root_factor * root;
+    const double gamma_n = p.damping_factor * root;
     r.fn_elastic = r.kn * g.overlap;
     r.fn_damping = -gamma_n * g.v_normal;
     if (p.limit_force && r.fn_elastic + r.fn_damping < 0) r.fn_damping = -r.fn_elastic;

@@ -4,8 +4,11 @@
 //   xi += v_slip dt;  xi -= (xi . n) n          (projection, no rescale)
 //   spring F = -k_t xi; if k_t |xi| > mu |F_n|: F = -mu |F_n| xi/|xi|, xi = -F / k_t (no damping)
 //   else F = -k_t xi - gamma_t v_slip           (damping added after the test, not capped)
+// Computed as: slide when (k_t |xi|)^2 > (mu |F_n|)^2, then xi *= mu |F_n| / (k_t |xi|), F = -k_t xi:
+// the same law (to rounding) with the square root and one division only for sliding contacts.
 // The paper caps spring + damping together with min[.]; LIGGGHTS caps the spring only. dempack
 // follows LIGGGHTS. Reset on separation (or LIGGGHTS 3.8's keep-until-rebuild) is ContactModel's job.
+#include <cmath>
 #include <string_view>
 
 #include <dempack/contact/concepts.hpp>
@@ -29,11 +32,11 @@ struct TangentialHistory {
     Vec3& xi = s.displacement;
     xi += g.v_slip * g.dt;
     xi -= xi.dot(g.normal) * g.normal;
-    const double spring = nr.kt * xi.norm();
-    if (spring > coulomb_limit) {
-      const Vec3 f = -coulomb_limit / spring * (nr.kt * xi);
-      xi = -f / nr.kt;
-      return f;
+    const double kt2 = nr.kt * nr.kt;
+    if (kt2 * xi.squaredNorm() > coulomb_limit * coulomb_limit) {   // k_t |xi| > limit
+      const double spring = std::sqrt(kt2 * xi.squaredNorm());
+      xi *= coulomb_limit / spring;
+      return -nr.kt * xi;
     }
     return -nr.kt * xi - nr.gamma_t * g.v_slip;
   }

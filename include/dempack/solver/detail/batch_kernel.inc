@@ -59,14 +59,14 @@ struct Twin<Hertz> {
   static constexpr bool available = true;
   template <class P>
   struct Lanes {
-    P young_eff, shear_eff, damping_factor, tangential_factor, limit_force;
+    P young_eff, shear_eff, damping_factor, tangential_root_factor, limit_force;
   };
   template <class P>
   DEMPACK_KERNEL_INLINE static Lanes<P> load(const Hertz::Params* const* q) noexcept {
     return {lanes_of<P>(q, [](const auto& x) { return x.young_eff; }),
             lanes_of<P>(q, [](const auto& x) { return x.shear_eff; }),
             lanes_of<P>(q, [](const auto& x) { return x.damping_factor; }),
-            lanes_of<P>(q, [](const auto& x) { return x.tangential_factor; }),
+            lanes_of<P>(q, [](const auto& x) { return x.tangential_root_factor; }),
             mask_of<P>(q, [](const auto& x) { return x.limit_force; })};
   }
   template <class P>
@@ -77,8 +77,9 @@ struct Twin<Hertz> {
     BatchNormal<P> r;
     r.kn = P(4.0 / 3.0) * p.young_eff * s;               // (4.0 / 3.0) * Y* * s
     r.kt = st;
-    r.gamma_t = p.tangential_factor * sqrt(st * g.mass_eff);
-    const P gamma_n = p.damping_factor * sqrt(sn * g.mass_eff);
+    const P root = sqrt(sn * g.mass_eff);                // sqrt(S_n m*)
+    r.gamma_t = p.tangential_root_factor * root;
+    const P gamma_n = p.damping_factor * root;
     r.fn_elastic = r.kn * g.overlap;
     r.fn_damping = -gamma_n * g.v_normal;                // -gamma_n * v_n
     const P clamp = p.limit_force & (r.fn_elastic + r.fn_damping < P(0.0));
@@ -136,19 +137,24 @@ struct Twin<TangentialHistory> {
     x = x - t * g.nx;                                      // xi -= (xi . n) n
     y = y - t * g.ny;
     z = z - t * g.nz;
-    const P spring = nr.kt * sqrt(x * x + y * y + z * z);  // kt |xi|
-    const P slide = spring > limit;
-    const P s = -limit / spring;                           // -coulomb_limit / spring
-    const P slide_x = s * (nr.kt * x), slide_y = s * (nr.kt * y), slide_z = s * (nr.kt * z);
+    const P kt2 = nr.kt * nr.kt;
+    const P spring2 = kt2 * (x * x + y * y + z * z);       // kt2 * xi.squaredNorm()
+    const P slide = spring2 > limit * limit;
     const P stick_x = -nr.kt * x - nr.gamma_t * g.sx;      // -kt xi - gamma_t v_slip
     const P stick_y = -nr.kt * y - nr.gamma_t * g.sy;
     const P stick_z = -nr.kt * z - nr.gamma_t * g.sz;
-    x = select(slide, -slide_x / nr.kt, x);                // xi = -f / kt
-    y = select(slide, -slide_y / nr.kt, y);
-    z = select(slide, -slide_z / nr.kt, z);
-    fx = select(slide, slide_x, stick_x);
-    fy = select(slide, slide_y, stick_y);
-    fz = select(slide, slide_z, stick_z);
+    fx = stick_x;
+    fy = stick_y;
+    fz = stick_z;
+    if (slide.bits() != 0) {   // a lane slides (rare once a bed is settled): root and division
+      const P scale = limit / sqrt(spring2);               // coulomb_limit / spring
+      x = select(slide, x * scale, x);                     // xi *= scale
+      y = select(slide, y * scale, y);
+      z = select(slide, z * scale, z);
+      fx = select(slide, -nr.kt * x, fx);                  // -kt xi
+      fy = select(slide, -nr.kt * y, fy);
+      fz = select(slide, -nr.kt * z, fz);
+    }
   }
 };
 
@@ -433,9 +439,10 @@ DEMPACK_KERNEL_INLINE BatchGeometry<P> batch_pair_geometry(const P& dx, const P&
                                                          double dt) noexcept {
   BatchGeometry<P> g;
   const P r = sqrt(r2);
-  g.nx = dx / r;                                  // normal = d / r
-  g.ny = dy / r;
-  g.nz = dz / r;
+  const P inv_r = P(1.0) / r;                     // normal = d * (1.0 / r)
+  g.nx = dx * inv_r;
+  g.ny = dy * inv_r;
+  g.nz = dz * inv_r;
   g.distance = r;
   g.overlap = ri + rj - r;
   g.radius_i = ri;
@@ -495,6 +502,24 @@ DEMPACK_KERNEL_INLINE BatchGeometry<P> batch_wall_geometry(const P* n, const P& 
 }
 
 
+/// Lane numbers of the set bits of a 4-bit mask, in order (the rest is padding).
+DEMPACK_KERNEL_INLINE __m128i compress_lanes(unsigned mask) noexcept {
+  alignas(16) static constexpr std::int32_t table[16][4] = {
+      {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0},
+      {1, 2, 0, 0}, {0, 1, 2, 0}, {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0},
+      {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+  return _mm_load_si128(reinterpret_cast<const __m128i*>(table[mask]));
+}
+
+/// Four flag bytes (0 or 1) from a 4-bit mask, and back.
+inline constexpr std::uint32_t lane_bytes[16] = {
+    0x00000000, 0x00000001, 0x00000100, 0x00000101, 0x00010000, 0x00010001, 0x00010100, 0x00010101,
+    0x01000000, 0x01000001, 0x01000100, 0x01000101, 0x01010000, 0x01010001, 0x01010100, 0x01010101};
+DEMPACK_KERNEL_INLINE unsigned active_bits(std::uint32_t bytes) noexcept {
+  // Little endian: byte l holds lane l's flag (0 or 1).
+  return (bytes & 1u) | ((bytes >> 7) & 2u) | ((bytes >> 14) & 4u) | ((bytes >> 21) & 8u);
+}
+
 /// Phase (a), a pack of contacts at a time. Per block of the list: (1) the pairs within reach are
 /// picked without branches; (2) pack by pack, their inputs are
 /// loaded straight into lanes, the model's twin evaluates them and the results go back to the
@@ -526,6 +551,7 @@ DEMPACK_KERNEL_FLATTEN ContactTally pair_forces_batched(const ParticleSystem& p,
   double* const slot = out[0].force.data();   // ForceSlot = 6 doubles: force, torque
   static_assert(sizeof(ForceSlot) == 6 * sizeof(double) && sizeof(Vec3) == 3 * sizeof(double));
   constexpr std::size_t history_stride = sizeof(History) / sizeof(double);
+  P max_ratio(0.0);
 
   for (std::size_t k0 = begin; k0 < end; k0 += block) {
     const std::size_t k1 = std::min(end, k0 + block);
@@ -543,15 +569,18 @@ DEMPACK_KERNEL_FLATTEN ContactTally pair_forces_batched(const ParticleSystem& p,
       P::gather3(position, i, 3, xi[0], xi[1], xi[2]);
       P::gather3(position, j, 3, xj[0], xj[1], xj[2]);
       const P dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
-      const int reach = (dx * dx + dy * dy + dz * dz < P::load(in.reach_squared + k)).bits();
-      for (int l = 0; l < W; ++l) {
-        const std::size_t kl = k + static_cast<std::size_t>(l);
-        const bool r = (reach >> l) & 1;
-        lane_k[n] = idle[m] = static_cast<std::uint32_t>(kl);
-        n += r;
-        m += active[kl] & !r;
-        active[kl] = r;
-      }
+      const unsigned reach = static_cast<unsigned>((dx * dx + dy * dy + dz * dz < P::load(in.reach_squared + k)).bits());
+      // Compress without branches: the lanes in reach, then those that just left it.
+      std::uint32_t was;
+      std::memcpy(&was, active + k, sizeof was);
+      const unsigned left = active_bits(was) & ~reach;
+      const __m128i base = _mm_set1_epi32(static_cast<int>(k));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(lane_k + n), _mm_add_epi32(base, compress_lanes(reach)));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(idle + m), _mm_add_epi32(base, compress_lanes(left)));
+      n += std::popcount(reach);
+      m += std::popcount(left);
+      const std::uint32_t now = lane_bytes[reach];
+      std::memcpy(active + k, &now, sizeof now);
     }
     for (; k < k1; ++k) {
       const std::uint32_t i = in.i[k], j = in.j[k];
@@ -613,18 +642,15 @@ DEMPACK_KERNEL_FLATTEN ContactTally pair_forces_batched(const ParticleSystem& p,
       P::scatter3(o.tjx, o.tjy, o.tjz, slot + 3, sj, 6, valid);
       if constexpr (UpdateHistory && Twin::has_state)
         P::scatter3(o.xx, o.xy, o.xz, history[0].tangential.displacement.data(), k, history_stride, valid);
-      if (const int touching = g.touching.bits() & ((1 << valid) - 1)) {
-        alignas(64) double overlap[W];
-        g.overlap.store(overlap);
-        for (int l = 0; l < valid; ++l)
-          if (touching & (1 << l)) {
-            ++tally.pairs;
-            tally.max_overlap_ratio =
-                std::max(tally.max_overlap_ratio, overlap[l] / std::min(p.radius[i[l]], p.radius[j[l]]));
-          }
-      }
+      // Diagnostics: touching pairs and max overlap / smaller radius (a max is exact in any order).
+      const P counted = g.touching & P::first_lanes(valid);
+      tally.pairs += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(counted.bits())));
+      max_ratio = select(counted, max(max_ratio, g.overlap / min(ri, rj)), max_ratio);
     }
   }
+  alignas(64) double lanes[W];
+  max_ratio.store(lanes);
+  for (int l = 0; l < W; ++l) tally.max_overlap_ratio = std::max(tally.max_overlap_ratio, lanes[l]);
   return tally;
 }
 
@@ -669,6 +695,8 @@ DEMPACK_KERNEL_FLATTEN ContactTally wall_forces_batched(ParticleSystem& p, const
     const std::size_t q1 = std::min(end, q0 + block);
     int n = 0;
     for (std::size_t q = q0; q < q1; ++q) {
+      const unsigned candidates = in.candidates[q];
+      if ((candidates | touched[q]) == 0) continue;   // no wall near, no wall history
       const Vec3 x = p.position[q];
       const double reach = in.reach[q];
       // Centre-wall distances in wall order, as Box::wall_distance computes them.
@@ -676,6 +704,7 @@ DEMPACK_KERNEL_FLATTEN ContactTally wall_forces_batched(ParticleSystem& p, const
                                   box.hi.y() - x.y(), x.z() - box.lo.z(), box.hi.z() - x.z()};
       unsigned within = 0;
       for (int w = 0; w < 6; ++w) within |= static_cast<unsigned>(!(distance[w] > reach)) << w;
+      within &= candidates;
       if constexpr (UpdateHistory) {
         // A wall left behind: its history goes (rare; the bits say which).
         if (const unsigned stale = touched[q] & ~within) {
@@ -684,12 +713,13 @@ DEMPACK_KERNEL_FLATTEN ContactTally wall_forces_batched(ParticleSystem& p, const
           touched[q] = static_cast<std::uint8_t>(touched[q] & within);
         }
       }
-      // Queue the walls within reach without branching on each.
-      for (int w = 0; w < 6; ++w) {
+      // Queue the walls within reach, in wall order.
+      for (unsigned left = within; left != 0; left &= left - 1) {
+        const int w = std::countr_zero(left);
         lane_q[n] = static_cast<std::uint32_t>(q);
         lane_w[n] = static_cast<std::uint32_t>(w);
         lane_dist[n] = distance[w];
-        n += static_cast<int>((within >> w) & 1u);
+        ++n;
       }
     }
     if (n > 0) {
