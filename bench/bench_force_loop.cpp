@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #if defined(_OPENMP)
@@ -22,10 +24,14 @@ namespace {
 
 using namespace dempack;
 
+/// The dense bed settled under the model's normal law (see BENCHMARKS.md).
+template <class Model>
 const bench::Bed& dense_bed() {
   static const bench::Bed bed = [] {
-    const auto file = bench::find_dense_bed();
-    if (!file) throw std::runtime_error("data/dense_bed_4500.txt not found (set DEMPACK_DATA_DIR)");
+    constexpr bool hooke = std::is_same_v<typename Model::Normal, Hooke>;
+    const std::string name = hooke ? "dense_bed_4500_hooke.txt" : "dense_bed_4500.txt";
+    const auto file = bench::find_dense_bed(name);
+    if (!file) throw std::runtime_error("data/" + name + " not found (set DEMPACK_DATA_DIR)");
     return bench::read_bed(*file, Material::table1_iron());
   }();
   return bed;
@@ -45,7 +51,7 @@ void BM_Step(benchmark::State& state) {
   set_threads(static_cast<int>(state.range(0)));
   const bool dilute = state.range(1) != 0;
   const Material iron = Material::table1_iron();
-  const bench::Bed bed = dilute ? bench::dilute_bed(iron) : dense_bed();
+  const bench::Bed bed = dilute ? bench::dilute_bed(iron) : dense_bed<Model>();
   SimulationConfig config;
   config.dt = 1e-8;
   Simulation<Model> sim({iron}, 0, bed.particles, bed.box, config);
@@ -68,7 +74,7 @@ BENCHMARK_TEMPLATE(BM_Step, HookeSjkrModel)->Args({1, 0})->Args({2, 0})->Unit(be
 /// The pair phase alone on the dense bed's list: range(0) = 0 scalar laws, 1 batched kernel.
 template <class Model>
 void BM_PairForces(benchmark::State& state) {
-  const bench::Bed& bed = dense_bed();
+  const bench::Bed& bed = dense_bed<Model>();
   const Material iron = Material::table1_iron();
   SimulationConfig config;
   Simulation<Model> sim({iron}, 0, bed.particles, bed.box, config);

@@ -14,7 +14,10 @@ dempack="$build/bin/dempack"
 command -v liggghts >/dev/null || { echo "liggghts not found: apt-get install -y liggghts" >&2; exit 2; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-/usr/bin/python3 "$root/bench/scripts/bed_to_liggghts.py" "$root/data/dense_bed_4500.txt" "$work/dense_bed_4500.data"
+# Each normal law runs on the bed settled under it (BENCHMARKS.md): Hertz on dense_bed_4500, Hooke
+# on dense_bed_4500_hooke.
+/usr/bin/python3 "$root/bench/scripts/bed_to_liggghts.py" "$root/data/dense_bed_4500.txt" "$work/dense_bed_4500_hertz.data"
+/usr/bin/python3 "$root/bench/scripts/bed_to_liggghts.py" "$root/data/dense_bed_4500_hooke.txt" "$work/dense_bed_4500_hooke.data"
 
 best() { sort -g | tail -1; }
 
@@ -23,7 +26,7 @@ liggghts_rate() {   # model sjkr ranks skin
   [ "$ranks" -gt 1 ] && launcher=(mpirun --allow-run-as-root --oversubscribe -np "$ranks")
   for _ in $(seq "$repeats"); do
     (cd "$work" && "${launcher[@]}" liggghts -in "$root/bench/scripts/dense_bed.liggghts" -log none \
-        -var model "$model" -var sjkr "$sjkr" -var steps "$steps" -var skin "$skin" -var data dense_bed_4500.data) |
+        -var model "$model" -var sjkr "$sjkr" -var steps "$steps" -var skin "$skin" -var data "dense_bed_4500_$model.data") |
       awk '/^Loop time of/ {print $12 * $9 / $4}'   # "Loop time of T on R procs for S steps with A atoms": A S / T
   done | best
 }

@@ -4,7 +4,8 @@
 // order fixed by particle ids, so IEEE arithmetic gives the same bits whatever the schedule or the
 // particles' internal order.
 //
-// Scaled down from the issue (2000 particles x 20000 steps; 1000 x 20000) so that the suite stays
+// Scaled-down versions (the issue sizes, 2000 particles x 20000 steps and 1000 x 20000, are at the
+// end of this file, and skipped under the sanitizers) keep the suite
 // fast under AddressSanitizer: 400 particles x 1000 steps for the threads (above the size at
 // which the solver starts a thread team), 250 x 2000 for the rebuilds. A soft material and
 // dt = 4e-7 s let contacts form and break within that, and each test asserts that contacts and
@@ -155,4 +156,62 @@ TEST_CASE("the checksum follows the state, not the internal order") {
   CHECK(a.particles().id != start.id);
   b.particles().velocity[0].x() = std::nextafter(b.particles().velocity[0].x(), 1.0);   // one bit
   CHECK(a.state_checksum() != b.state_checksum());
+}
+
+// The same two properties at the sizes issue 3 names. They take tens of seconds, so the
+// sanitizer pass of CI leaves them out (ctest -E "issue size"); the release suite runs them.
+TEST_CASE("issue size: 2000 polydisperse particles with sJKR + vdW falling and settling for 20000 steps give the same bits on 1 to 4 threads") {
+  const Material m = soft_material();
+  const Box box{Vec3::Zero(), Vec3(2.4e-3, 2.4e-3, 1.6e-3)};
+  BedSpec spec;
+  spec.count = 2000;
+  spec.speed = 0.3;
+  spec.seed = 21;
+  const ParticleSystem start = random_bed(spec, box, m);
+  SimulationConfig config;
+  config.dt = 4e-7;
+  config.gravity = Vec3(0, 0, -50.0);   // falls and settles within the 8 ms simulated
+  const std::uint64_t steps = 20000;
+
+  std::vector<Run> runs;
+  for (int threads = 1; threads <= 4; ++threads) {
+    ThreadCount tc(threads);
+    runs.push_back(run_bed<HertzSjkrVdwModel>(start, box, m, config, steps));
+  }
+  const Run& ref = runs[0];
+  CHECK(ref.diagnostics.contacts.pairs > 1500);
+  CHECK(ref.diagnostics.contacts.walls > 200);
+  CHECK(ref.diagnostics.neighbor_rebuilds >= 10);
+  for (std::size_t t = 1; t < runs.size(); ++t) {
+    INFO("threads = " << t + 1);
+    CHECK(bitwise_equal_states(ref.particles, runs[t].particles));
+    CHECK(runs[t].checksum == ref.checksum);
+    CHECK(runs[t].diagnostics.contacts.pairs == ref.diagnostics.contacts.pairs);
+    CHECK(runs[t].diagnostics.neighbor_rebuilds == ref.diagnostics.neighbor_rebuilds);
+  }
+}
+
+TEST_CASE("issue size: a 1000-particle bed under gravity rebuilt every step equals one rebuilt when needed after 20000 steps") {
+  const Material m = soft_material();
+  const Box box{Vec3::Zero(), Vec3(2.0e-3, 2.0e-3, 1.2e-3)};
+  BedSpec spec;
+  spec.count = 1000;
+  spec.speed = 0.3;
+  spec.spin = 2e3;
+  spec.seed = 23;
+  const ParticleSystem start = random_bed(spec, box, m);
+  SimulationConfig lazy;
+  lazy.dt = 4e-7;
+  lazy.gravity = Vec3(0, 0, -50.0);
+  SimulationConfig eager = lazy;
+  eager.rebuild_every_step = true;
+  const std::uint64_t steps = 20000;
+  const Run a = run_bed<HertzModel>(start, box, m, lazy, steps);
+  const Run b = run_bed<HertzModel>(start, box, m, eager, steps);
+  CHECK(a.diagnostics.contacts.pairs > 300);   // a bed, not a gas: contacts persist at the end
+  CHECK(a.diagnostics.neighbor_rebuilds >= 10);
+  CHECK(a.diagnostics.neighbor_rebuilds < steps / 10);
+  CHECK(b.diagnostics.neighbor_rebuilds == steps);
+  CHECK(bitwise_equal_states(a.particles, b.particles));
+  CHECK(a.checksum == b.checksum);
 }

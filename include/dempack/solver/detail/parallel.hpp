@@ -81,7 +81,7 @@ class Barrier {
  private:
   /// About 5 us of spinning (a pause is ~40 ns on AMD Zen 2) before sleeping: enough for the wait
   /// of a balanced phase on an idle machine, short enough not to starve a descheduled peer.
-  static constexpr unsigned spin_limit = 1u << 7;
+  static constexpr unsigned spin_limit = 1u << 11;
 
   static void relax() noexcept {
 #if defined(__x86_64__) || defined(__i386__)
