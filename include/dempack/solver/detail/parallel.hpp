@@ -79,8 +79,11 @@ class Barrier {
   }
 
  private:
-  /// About 5 us of spinning (a pause is ~40 ns on AMD Zen 2) before sleeping: enough for the wait
-  /// of a balanced phase on an idle machine, short enough not to starve a descheduled peer.
+  /// About 80 us of spinning (2^11 pauses of ~40 ns on AMD Zen 2) before sleeping: a step of the
+  /// dense 4500-particle bed takes ~200 us on two threads, and waking a sleeping thread costs tens
+  /// of microseconds, so the imbalance of a phase is waited out spinning (with 5 us, two threads
+  /// gave 1.77x one thread; with 80 us, 1.9x). A peer the scheduler has put aside costs at most this
+  /// much before the thread sleeps.
   static constexpr unsigned spin_limit = 1u << 11;
 
   static void relax() noexcept {
