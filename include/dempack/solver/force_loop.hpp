@@ -165,7 +165,7 @@ inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const Fo
   // The same component-wise sums, two components per instruction: a slot is six doubles
   // (fx fy | fz tx | ty tz).
   static_assert(sizeof(ForceSlot) == 6 * sizeof(double));
-  const double* const base = slot[0].force.data();
+  const double* const base = slot != nullptr ? slot[0].force.data() : nullptr;   // no pairs: no slots
   for (std::size_t q = begin; q < end; ++q) {
     __m128d a = _mm_setzero_pd(), b = _mm_setzero_pd(), c = _mm_setzero_pd();
     for (std::uint32_t s = inc.begin[q]; s < inc.begin[q + 1]; ++s) {
