@@ -89,8 +89,8 @@ void BM_PairForces(benchmark::State& state) {
     const auto i = list.i()[k], j = list.j()[k];
     const double reach = p.radius[i] + p.radius[j] + Model::range(table[0], p.radius[i], p.radius[j]);
     reach2[k] = reach * reach;
-    reff[k] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-    meff[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    reff[k] = effective(p.radius[i], p.radius[j]);
+    meff[k] = effective(p.mass[i], p.mass[j]);
     constant[k] = normal_constant<Model>(table[0], reff[k], meff[k]);
   }
   Incidence incidence;

@@ -109,8 +109,8 @@ PairCase make_pairs(const std::vector<Material>& mats, const std::vector<typenam
     c.param.push_back(idx);
     const double reach = ri + rj + Model::range(table[idx], ri, rj);
     c.reach2.push_back(reach * reach);
-    const double r_eff = ri * rj / (ri + rj);
-    const double m_eff = c.p.mass[a] * c.p.mass[a + 1] / (c.p.mass[a] + c.p.mass[a + 1]);
+    const double r_eff = effective(ri, rj);
+    const double m_eff = effective(c.p.mass[a], c.p.mass[a + 1]);
     c.reff.push_back(r_eff);
     c.meff.push_back(m_eff);
     c.constant.push_back(normal_constant<Model>(table[idx], r_eff, m_eff));

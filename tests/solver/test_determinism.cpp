@@ -68,6 +68,44 @@ class ThreadCount {
   int saved_ = 1;
 };
 
+/// Runs `Model` from `start` with 1, 2, 3 and 4 threads and checks every run against the one-thread
+/// run, bit for bit; returns that run (for the test's own checks that something happened).
+template <class Model>
+Run check_thread_invariance(const ParticleSystem& start, const Box& box, const Material& m,
+                            const SimulationConfig& config, std::uint64_t steps) {
+  std::vector<Run> runs;
+  for (int threads = 1; threads <= 4; ++threads) {
+    ThreadCount tc(threads);
+    runs.push_back(run_bed<Model>(start, box, m, config, steps));
+  }
+  const Run& ref = runs[0];
+  for (std::size_t t = 1; t < runs.size(); ++t) {
+    INFO("threads = " << t + 1);
+    CHECK(bitwise_equal_states(ref.particles, runs[t].particles));
+    CHECK(runs[t].checksum == ref.checksum);
+    CHECK(runs[t].diagnostics.contacts.pairs == ref.diagnostics.contacts.pairs);
+    CHECK(runs[t].diagnostics.contacts.walls == ref.diagnostics.contacts.walls);
+    CHECK(runs[t].diagnostics.contacts.max_overlap_ratio == ref.diagnostics.contacts.max_overlap_ratio);
+    CHECK(runs[t].diagnostics.neighbor_rebuilds == ref.diagnostics.neighbor_rebuilds);
+  }
+  return ref;
+}
+
+/// Runs `Model` from `start` rebuilding the list when the skin says so (returned) and at every
+/// step, and checks that both end in the same bits.
+template <class Model>
+Run check_rebuild_invariance(const ParticleSystem& start, const Box& box, const Material& m,
+                             const SimulationConfig& lazy, std::uint64_t steps) {
+  SimulationConfig eager = lazy;
+  eager.rebuild_every_step = true;
+  const Run a = run_bed<Model>(start, box, m, lazy, steps);
+  const Run b = run_bed<Model>(start, box, m, eager, steps);
+  CHECK(b.diagnostics.neighbor_rebuilds == steps);
+  CHECK(bitwise_equal_states(a.particles, b.particles));
+  CHECK(a.checksum == b.checksum);
+  return a;
+}
+
 }  // namespace
 
 TEST_CASE("thread-count invariance: 1, 2, 3 and 4 threads give the same bits (sJKR + vdW, polydisperse)") {
@@ -82,25 +120,11 @@ TEST_CASE("thread-count invariance: 1, 2, 3 and 4 threads give the same bits (sJ
   config.dt = 4e-7;
   const std::uint64_t steps = 1000;
 
-  std::vector<Run> runs;
-  for (int threads = 1; threads <= 4; ++threads) {
-    ThreadCount tc(threads);
-    runs.push_back(run_bed<HertzSjkrVdwModel>(start, box, m, config, steps));
-  }
-  const Run& ref = runs[0];
+  const Run ref = check_thread_invariance<HertzSjkrVdwModel>(start, box, m, config, steps);
   // The test means something only if contacts formed and the list was rebuilt on the way.
   CHECK(ref.diagnostics.contacts.pairs > 150);
   CHECK(ref.diagnostics.contacts.walls > 30);
   CHECK(ref.diagnostics.neighbor_rebuilds >= 3);
-  for (std::size_t t = 1; t < runs.size(); ++t) {
-    INFO("threads = " << t + 1);
-    CHECK(bitwise_equal_states(ref.particles, runs[t].particles));
-    CHECK(runs[t].checksum == ref.checksum);
-    CHECK(runs[t].diagnostics.contacts.pairs == ref.diagnostics.contacts.pairs);
-    CHECK(runs[t].diagnostics.contacts.walls == ref.diagnostics.contacts.walls);
-    CHECK(runs[t].diagnostics.contacts.max_overlap_ratio == ref.diagnostics.contacts.max_overlap_ratio);
-    CHECK(runs[t].diagnostics.neighbor_rebuilds == ref.diagnostics.neighbor_rebuilds);
-  }
 }
 
 TEST_CASE("rebuilding the list every step gives the same bits as rebuilding when the skin says so") {
@@ -115,26 +139,18 @@ TEST_CASE("rebuilding the list every step gives the same bits as rebuilding when
   SimulationConfig lazy;
   lazy.dt = 4e-7;
   lazy.gravity = Vec3(0, 0, -50.0);   // a bed under (strong) gravity, so that it also settles
-  SimulationConfig eager = lazy;
-  eager.rebuild_every_step = true;
   const std::uint64_t steps = 2000;
 
   SUBCASE("Hertz, no cohesion: contacts form and break") {
-    const Run a = run_bed<HertzModel>(start, box, m, lazy, steps);
-    const Run b = run_bed<HertzModel>(start, box, m, eager, steps);
+    const Run a = check_rebuild_invariance<HertzModel>(start, box, m, lazy, steps);
     CHECK(a.contacts_seen > 100);
     CHECK(a.diagnostics.neighbor_rebuilds >= 3);
     CHECK(a.diagnostics.neighbor_rebuilds < steps / 10);
-    CHECK(b.diagnostics.neighbor_rebuilds == steps);
-    CHECK(bitwise_equal_states(a.particles, b.particles));
-    CHECK(a.checksum == b.checksum);
   }
   SUBCASE("Hooke + sJKR") {
-    const Run a = run_bed<HookeSjkrModel>(start, box, m, lazy, steps);
-    const Run b = run_bed<HookeSjkrModel>(start, box, m, eager, steps);
+    const Run a = check_rebuild_invariance<HookeSjkrModel>(start, box, m, lazy, steps);
     CHECK(a.contacts_seen > 100);
     CHECK(a.diagnostics.neighbor_rebuilds >= 3);
-    CHECK(bitwise_equal_states(a.particles, b.particles));
   }
 }
 
@@ -173,22 +189,10 @@ TEST_CASE("issue size: 2000 polydisperse particles with sJKR + vdW falling and s
   config.gravity = Vec3(0, 0, -50.0);   // falls and settles within the 8 ms simulated
   const std::uint64_t steps = 20000;
 
-  std::vector<Run> runs;
-  for (int threads = 1; threads <= 4; ++threads) {
-    ThreadCount tc(threads);
-    runs.push_back(run_bed<HertzSjkrVdwModel>(start, box, m, config, steps));
-  }
-  const Run& ref = runs[0];
+  const Run ref = check_thread_invariance<HertzSjkrVdwModel>(start, box, m, config, steps);
   CHECK(ref.diagnostics.contacts.pairs > 1500);
   CHECK(ref.diagnostics.contacts.walls > 200);
   CHECK(ref.diagnostics.neighbor_rebuilds >= 10);
-  for (std::size_t t = 1; t < runs.size(); ++t) {
-    INFO("threads = " << t + 1);
-    CHECK(bitwise_equal_states(ref.particles, runs[t].particles));
-    CHECK(runs[t].checksum == ref.checksum);
-    CHECK(runs[t].diagnostics.contacts.pairs == ref.diagnostics.contacts.pairs);
-    CHECK(runs[t].diagnostics.neighbor_rebuilds == ref.diagnostics.neighbor_rebuilds);
-  }
 }
 
 TEST_CASE("issue size: a 1000-particle bed under gravity rebuilt every step equals one rebuilt when needed after 20000 steps") {
@@ -203,15 +207,9 @@ TEST_CASE("issue size: a 1000-particle bed under gravity rebuilt every step equa
   SimulationConfig lazy;
   lazy.dt = 4e-7;
   lazy.gravity = Vec3(0, 0, -50.0);
-  SimulationConfig eager = lazy;
-  eager.rebuild_every_step = true;
   const std::uint64_t steps = 20000;
-  const Run a = run_bed<HertzModel>(start, box, m, lazy, steps);
-  const Run b = run_bed<HertzModel>(start, box, m, eager, steps);
+  const Run a = check_rebuild_invariance<HertzModel>(start, box, m, lazy, steps);
   CHECK(a.diagnostics.contacts.pairs > 300);   // a bed, not a gas: contacts persist at the end
   CHECK(a.diagnostics.neighbor_rebuilds >= 10);
   CHECK(a.diagnostics.neighbor_rebuilds < steps / 10);
-  CHECK(b.diagnostics.neighbor_rebuilds == steps);
-  CHECK(bitwise_equal_states(a.particles, b.particles));
-  CHECK(a.checksum == b.checksum);
 }

@@ -29,6 +29,10 @@ struct ContactGeometry {
   bool touching() const noexcept { return wall ? overlap >= 0 : overlap > 0; }
 };
 
+/// R* = R_i R_j / (R_i + R_j), or m* of two masses: the one expression every caller uses, so that
+/// a value cached per pair has the bits pair_geometry() computes.
+inline double effective(double a, double b) noexcept { return a * b / (a + b); }
+
 /// Geometry of the pair (i, j); `d` = x_i - x_j, r = |d| > 0.
 inline ContactGeometry pair_geometry(const Vec3& d, double r, double ri, double rj, double mi, double mj,
                                      const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
@@ -39,8 +43,8 @@ inline ContactGeometry pair_geometry(const Vec3& d, double r, double ri, double 
   g.overlap = ri + rj - r;
   g.radius_i = ri;
   g.radius_j = rj;
-  g.radius_eff = ri * rj / (ri + rj);
-  g.mass_eff = mi * mj / (mi + mj);
+  g.radius_eff = effective(ri, rj);
+  g.mass_eff = effective(mi, mj);
   g.arm_i = ri - 0.5 * g.overlap;
   g.arm_j = rj - 0.5 * g.overlap;
   const Vec3 vr = vi - vj;

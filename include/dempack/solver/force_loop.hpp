@@ -28,14 +28,6 @@
 #include <dempack/solver/force_data.hpp>
 #include <dempack/walls/box.hpp>
 
-// The laws are small functions the compiler may decline to inline one by one (their geometry and
-// results then go through memory); the loops ask for everything to be inlined into them.
-#if defined(__GNUC__)
-#define DEMPACK_FLATTEN
-#else
-#define DEMPACK_FLATTEN
-#endif
-
 namespace dempack {
 
 /// The per-pair constant the batch kernel reads (Hooke's k_n for R*, m*); 0 when unused.
@@ -55,7 +47,7 @@ double normal_constant(const typename Model::Params& p, double radius_eff, doubl
 /// `reset_when_out_of_reach` is the default history rule (reset on separation); LIGGGHTS 3.8 mode
 /// keeps it until the rebuild.
 template <ContactLaw Model, bool UpdateHistory>
-DEMPACK_FLATTEN ContactTally compute_pair_forces_scalar(const ParticleSystem& p,
+ContactTally compute_pair_forces_scalar(const ParticleSystem& p,
                                                         const PairInputs<typename Model::Params>& in,
                                                         typename Model::History* history, ForceSlot* out,
                                                         std::uint8_t* active, bool reset_when_out_of_reach,
@@ -200,7 +192,7 @@ inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const Fo
 /// tested. A wall contact's history is reset as soon as it does not touch (LIGGGHTS primitive
 /// walls, in both history modes).
 template <ContactLaw Model, bool UpdateHistory>
-DEMPACK_FLATTEN ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
+ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
                                                     const WallInputs<typename Model::Params>& in,
                                                     typename Model::History* history, std::uint8_t* touched,
                                                     const Vec3& gravity, double dt, std::size_t begin,

@@ -601,9 +601,8 @@ class Simulation {
       const double r = reach(i, j);
       reach_squared_[k] = r * r;
       pair_param_[k] = param_index(p.material[i], p.material[j]);
-      // As pair_geometry() computes them, so that the batch kernel sees the same bits.
-      radius_eff_[k] = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      mass_eff_[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      radius_eff_[k] = effective(p.radius[i], p.radius[j]);   // as pair_geometry() computes them
+      mass_eff_[k] = effective(p.mass[i], p.mass[j]);
       pair_constant_[k] = normal_constant<Model>(flat_params_[pair_param_[k]], radius_eff_[k], mass_eff_[k]);
       rank_i[k] = rank_[i];
       rank_j[k] = rank_[j];

@@ -348,7 +348,7 @@ template <class N, class T, class C, class R>
   requires(HasTwin<N> && HasTwin<T> && HasTwin<C> && HasTwin<R>)
 struct ModelTwin<ContactModel<N, T, C, R>> {
   using Model = ContactModel<N, T, C, R>;
-  static constexpr bool available = Twin<C>::available;
+  static constexpr bool available = true;   // the requires clause: every law has a twin
   static constexpr bool has_state = Twin<T>::has_state;
   static constexpr bool needs_constant = std::is_same_v<N, Hooke>;   // k_n cached per pair
 
@@ -526,7 +526,7 @@ DEMPACK_KERNEL_INLINE unsigned active_bits(std::uint32_t bytes) noexcept {
 /// pairs' slots and history. Each pair gets exactly what the scalar loop
 /// (compute_pair_forces_scalar) gives it.
 template <ContactLaw Model, bool UpdateHistory>
-DEMPACK_KERNEL_FLATTEN ContactTally pair_forces_batched(const ParticleSystem& p,
+ContactTally pair_forces_batched(const ParticleSystem& p,
                                                         const PairInputs<typename Model::Params>& in,
                                                         typename Model::History* history, ForceSlot* out,
                                                         std::uint8_t* active, bool reset_when_out_of_reach, double dt,
@@ -658,7 +658,7 @@ DEMPACK_KERNEL_FLATTEN ContactTally pair_forces_batched(const ParticleSystem& p,
 /// add_wall_forces_scalar: per block of particles, the (particle, wall) contacts within reach are
 /// listed in (particle, wall) order, evaluated, and added in that order; then gravity.
 template <ContactLaw Model, bool UpdateHistory>
-DEMPACK_KERNEL_FLATTEN ContactTally wall_forces_batched(ParticleSystem& p, const Box& box,
+ContactTally wall_forces_batched(ParticleSystem& p, const Box& box,
                                                         const WallInputs<typename Model::Params>& in,
                                                         typename Model::History* history, std::uint8_t* touched,
                                                         const Vec3& gravity, double dt, std::size_t begin,
@@ -668,7 +668,7 @@ DEMPACK_KERNEL_FLATTEN ContactTally wall_forces_batched(ParticleSystem& p, const
   using P = KernelPack;
   constexpr int W = P::width;
   constexpr std::size_t block = 64;
-  constexpr int slots = 6 * static_cast<int>(block) + 6 + W;   // the queue writes up to 6 past the last
+  constexpr int slots = 6 * static_cast<int>(block) + W;   // six walls per particle, padded to whole packs
   ContactTally tally;
   enum Res { fx, fy, fz, tx, ty, tz, hx, hy, hz, overlap, outputs };
   alignas(64) double lane_dist[slots];
@@ -685,7 +685,7 @@ DEMPACK_KERNEL_FLATTEN ContactTally wall_forces_batched(ParticleSystem& p, const
   const std::uint32_t stride = static_cast<std::uint32_t>(in.stride);
   constexpr std::size_t history_stride = sizeof(History) / sizeof(double);
   typename Twin::template Lanes<P> uniform_lanes{};
-  if (in.uniform && begin < end) {
+  if (in.uniform) {
     const typename Model::Params* q[W];
     for (int l = 0; l < W; ++l) q[l] = &in.table[in.param[begin]];
     uniform_lanes = Twin::template load<P>(q);

@@ -54,12 +54,7 @@ inline const Vec3& displacement_of(const History& h) noexcept {
   return h.tangential.displacement;
 }
 
-// The laws expect to be inlined into the loops (see force_loop.hpp).
-#if defined(__GNUC__)
-#define DEMPACK_KERNEL_FLATTEN
-#else
-#define DEMPACK_KERNEL_FLATTEN
-#endif
+// The twins are inlined into the loops: their packs stay in registers.
 #define DEMPACK_KERNEL_INLINE [[gnu::always_inline]] inline
 
 // The kernel for AVX2: three-operand instructions on 256-bit registers (4 contacts), no FMA (a
