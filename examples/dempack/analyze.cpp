@@ -17,6 +17,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "figures.hpp"
 
 namespace dempack::cli {
 
@@ -84,7 +85,7 @@ int run_analyze(const std::vector<std::string>& argv) {
   const Args a(argv,
                {"--out", "--contact-factor", "--margin", "--rdf-max", "--rdf-bin", "--profile-bin", "--surface-window",
                 "--force-bins", "--density"},
-               {"--no-particles", "--help"}, {{"--box", 6}, {"--gravity", 3}});
+               {"--no-particles", "--no-plots", "--help"}, {{"--box", 6}, {"--gravity", 3}});
   if (a.has("--help")) {
     analyze_help();
     return 0;
@@ -157,6 +158,7 @@ int run_analyze(const std::vector<std::string>& argv) {
     os << "\n";
   }
   print_summary(std::cerr, src, result);
+  if (!a.has("--no-plots")) make_figures("run", out_dir);
   std::cout << summary_path.string() << "\n";
   return 0;
 }

@@ -8,4 +8,5 @@ int run_collide(const std::vector<std::string>& args);
 int run_bench(const std::vector<std::string>& args);
 int run_pack(const std::vector<std::string>& args);
 int run_analyze(const std::vector<std::string>& args);
+int run_study(const std::vector<std::string>& args);
 }  // namespace dempack::cli

@@ -3,6 +3,7 @@
 //   dempack pack     - the packing run of a scenario, to a settled bed with its analysis
 //   dempack analyze  - analysis of any packing (dempack's, LIGGGHTS', a text file)
 //   dempack bench    - times the solver on a dense or dilute bed
+//   dempack study    - a grid of packing scenarios (the paper's 60) with its report
 #include <exception>
 #include <iostream>
 #include <string>
@@ -22,6 +23,7 @@ void usage(std::ostream& os) {
         "  pack      packing run of a scenario (no arguments: the embedded default)\n"
         "  analyze   porosity, coordination, RDF and forces of a packing file\n"
         "  bench     times the solver on a dense or dilute bed; prints JSON\n"
+        "  study     a grid of packing scenarios (default: the paper's 60) and its tables and figures\n"
         "  version   prints the version\n"
         "'dempack <command> --help' lists a command's flags.\n";
 }
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
     if (command == "pack") return dempack::cli::run_pack(args);
     if (command == "analyze") return dempack::cli::run_analyze(args);
     if (command == "bench") return dempack::cli::run_bench(args);
+    if (command == "study") return dempack::cli::run_study(args);
     if (command == "version" || command == "--version") {
       std::cout << dempack::version_string << "\n";
       return 0;

@@ -37,6 +37,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "figures.hpp"
 
 namespace dempack::cli {
 
@@ -132,7 +133,7 @@ bool written_by_pack(const std::string& name) {
   static const std::set<std::string> fixed = {
       "summary.json", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin", "checkpoint.bin.tmp",
       "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
-      "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv"};
+      "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures"};
   if (fixed.count(name)) return true;
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
 }
@@ -265,7 +266,7 @@ class PackRun {
     std::vector<fs::path> old;
     for (const auto& e : fs::directory_iterator(dir_))
       if (written_by_pack(e.path().filename().string())) old.push_back(e.path());
-    for (const auto& f : old) fs::remove(f);
+    for (const auto& f : old) fs::remove_all(f);
     std::ofstream(dir_ / "scenario.toml") << s_.to_toml();
     std::ofstream(dir_ / "thermo.csv") << thermo_header << "\n";
     progress(motion_stats(sim_.particles()));
@@ -472,7 +473,7 @@ void report_start(const Scenario& s, const Insertion& start, const TimeStepRepor
 
 int run_pack(const std::vector<std::string>& argv) {
   const Args a(argv, {"--preset", "--set", "--out", "--resume", "--threads", "--stop-after-steps"},
-               {"--print-config", "--allow-large-dt", "--force", "--help"});
+               {"--print-config", "--allow-large-dt", "--force", "--no-plots", "--help"});
   if (a.has("--help")) {
     pack_help();
     return 0;
@@ -519,13 +520,15 @@ int run_pack(const std::vector<std::string>& argv) {
   report_start(s, start, ts, sizes);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  return std::visit(
+  const int status = std::visit(
       [&](auto tag) {
         using M = typename decltype(tag)::type;
         PackRun<M> run(req, std::move(start), ts, sizes);
         return run.run();
       },
       model);
+  if (status == 0 && !a.has("--no-plots") && finished_run(req.out_dir)) make_figures("run", req.out_dir);
+  return status;
 }
 
 }  // namespace dempack::cli

@@ -1,0 +1,461 @@
+// dempack study: a grid of packing scenarios (the paper's 60 by default), each an ordinary
+// `dempack pack` run in its own folder, then the report (Tables 2-7 beside the paper's, CSVs,
+// figures).
+//
+//   study file (or the embedded paper grid) [--quick | --reduced] [--set ...] [--replicates K]
+//   -> every run's scenario built and validated, before any work
+//   -> the selected runs (--only, --shard) not yet finished: K at a time (--jobs), each a child
+//      `dempack pack` process with its share of the cores; unfinished runs resume from their
+//      checkpoints, finished ones are skipped
+//   -> the report of every finished run in the folder; --merge builds it from several folders
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <dempack/io/study.hpp>
+#include <dempack/setup/time_step.hpp>
+#include <dempack/study/report.hpp>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "figures.hpp"
+
+namespace dempack::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+volatile std::sig_atomic_t g_study_signal = 0;
+extern "C" void on_study_signal(int s) { g_study_signal = s; }
+
+void study_help() {
+  std::cout <<
+      "usage: dempack study [STUDY.toml] [flags]      run a grid of packing scenarios and report it\n"
+      "       dempack study --merge DIR... [--out D]  one report from the folders of several shards\n"
+      "  (no study file)        the paper's grid: radius 75 85 100 110 120 um x monosized, uniform, gaussian\n"
+      "                         x hertz, hooke x cohesion (Hertz: sjkr+vdw, Hooke: sjkr), none; 4500 particles\n"
+      "  --quick                the grid at reduced cost (200 particles, E/400, dt 2e-7 s): NOT the paper's physics\n"
+      "  --reduced              the paper's physics on the default scenario's box: 1000 particles, cap 0.06 s\n"
+      "  --set section.key=V    override a value of every scenario (repeatable; after --quick/--reduced)\n"
+      "  --replicates K         K seeds per grid point (particles.seed, +1, ...); reports mean and 95% CI\n"
+      "  --out DIR              study folder (default runs/study-<name>)\n"
+      "  --only key=value       only the runs with that value (repeatable: the same key ORs, different keys AND);\n"
+      "                         key: an axis name (radius=75, model=hooke), replicate, or a scenario key\n"
+      "  --shard i/n            only the i-th of n disjoint shares of the runs (i = 1..n; for a cluster)\n"
+      "  --jobs K               K runs side by side (default 1), the cores split between them\n"
+      "  --threads N            OpenMP threads per run (default: cores / jobs)\n"
+      "  --print                list the selected runs with their folders and exit\n"
+      "  --report               write the report from the finished runs, run nothing\n"
+      "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
+      "Each run is DIR/scenarios/<folder>/ (rerun or inspect it alone with dempack pack); its log is\n"
+      "DIR/logs/<folder>.log. Interrupted (Ctrl-C) or killed, the same command continues where it stopped.\n"
+      "Report: DIR/tables.md, table_*.csv, cells.csv, results.csv, curves_*.csv, figures/.\n";
+}
+
+struct Selection {
+  std::map<std::string, std::vector<std::string>> only;   ///< key -> accepted values
+  std::size_t shard = 1, shards = 1;
+};
+
+/// Whether run r has `value` for `key` (an axis name, "replicate" or a scenario key).
+bool run_has(const Study& study, const StudyRun& r, const std::string& key, const std::string& value) {
+  for (std::size_t a = 0; a < study.axes.size(); ++a)
+    if (study.axes[a].name == key) {
+      if (!study.axes[a].find(value)) {
+        std::string valid;
+        for (const auto& v : study.axes[a].values) valid.append(valid.empty() ? "" : ", ").append(v.label);
+        throw InputError("--only", key + "=" + value, "axis '" + key + "' has no value '" + value + "'; valid: " + valid);
+      }
+      return study.axes[a].values[r.value[a]].label == value;
+    }
+  if (key == "replicate") return std::to_string(r.replicate) == value;
+  Scenario s = r.scenario;
+  s.apply_override(key + "=" + value);   // names an unknown key
+  return s.to_toml() == r.scenario.to_toml();
+}
+
+std::vector<const StudyRun*> select(const Study& study, const std::vector<StudyRun>& runs, const Selection& sel) {
+  std::vector<const StudyRun*> kept;
+  for (const StudyRun& r : runs) {
+    bool ok = true;
+    for (const auto& [key, values] : sel.only) {
+      bool any = false;
+      for (const auto& v : values) any = run_has(study, r, key, v) || any;
+      ok = ok && any;
+    }
+    if (ok) kept.push_back(&r);
+  }
+  std::vector<const StudyRun*> share;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (k % sel.shards == sel.shard - 1) share.push_back(kept[k]);
+  return share;
+}
+
+Selection parse_selection(const Args& a) {
+  Selection sel;
+  for (const std::string& o : a.all("--only")) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--only", o, "expected key=value (e.g. radius=75 or model=hooke)");
+    sel.only[o.substr(0, eq)].push_back(o.substr(eq + 1));
+  }
+  if (a.has("--shard")) {
+    const std::string s = a.text("--shard", "");
+    const auto slash = s.find('/');
+    char* end = nullptr;
+    const long i = slash == std::string::npos ? 0 : std::strtol(s.c_str(), &end, 10);
+    const long n = slash == std::string::npos ? 0 : std::strtol(s.c_str() + slash + 1, nullptr, 10);
+    if (slash == std::string::npos || end != s.c_str() + slash || n < 1 || i < 1 || i > n)
+      throw InputError("--shard", s, "expected i/n with 1 <= i <= n (e.g. 2/8)");
+    sel.shard = static_cast<std::size_t>(i);
+    sel.shards = static_cast<std::size_t>(n);
+  }
+  return sel;
+}
+
+/// The study from the file or the paper's grid, with the flags applied (not yet expanded).
+Study build_study(const Args& a) {
+  if (a.positional().size() > 1) throw InputError("argument", a.positional()[1], "only one study file is accepted");
+  Study study = a.positional().empty() ? Study::paper_grid() : Study::parse_toml_file(a.positional().front());
+  if (a.has("--quick") && a.has("--reduced")) throw InputError("--quick", "--reduced", "choose one of them");
+  if (a.has("--quick")) study.make_quick();
+  if (a.has("--reduced")) study.make_reduced();
+  for (const std::string& s : a.all("--set")) {
+    // The axes are applied after --set: an override of an axis key would be silently undone.
+    const std::string key = s.substr(0, s.find('='));
+    for (const auto& axis : study.axes)
+      if (!axis.key.empty() && axis.key == key)
+        throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
+                                         axis.name + "=<label> to choose its values");
+    study.set.push_back(s);
+  }
+  if (a.has("--replicates")) {
+    const long k = a.integer("--replicates", 1);
+    require(k >= 1 && k <= 1000, "--replicates", static_cast<double>(k), "must be in [1, 1000]");
+    study.replicates = static_cast<std::uint64_t>(k);
+  }
+  return study;
+}
+
+/// Refuses, before any run, what `dempack pack` would refuse: the time step of each scenario
+/// (its drawn smallest particle) and a box the particles do not fit.
+void check_runs(const std::vector<const StudyRun*>& runs) {
+  for (const StudyRun* r : runs) {
+    try {
+      const Insertion start = initial_state(r->scenario);
+      check_time_step(time_step_report(r->scenario, start), r->scenario.run.allow_large_dt);
+    } catch (const InputError& e) {
+      throw InputError("scenario " + r->folder + ": " + e.field(), e.value(),
+                       std::string(e.what()).substr(e.field().size() + e.value().size() + 5));
+    }
+  }
+}
+
+/// The study folder holds this study (study.toml written at its first run), or is new.
+void claim_folder(const Study& study, const fs::path& dir) {
+  const fs::path file = dir / "study.toml";
+  const std::string text = study.to_toml();
+  if (fs::exists(file)) {
+    if (study::detail::read_file(file) != text)
+      throw InputError("--out", dir.string(),
+                       "holds a different study (its study.toml differs from this one's): choose another --out, or "
+                       "run the study as it was defined there");
+    return;
+  }
+  fs::create_directories(dir / "scenarios");
+  fs::create_directories(dir / "logs");
+  std::ofstream(file) << text;
+}
+
+enum class RunState { finished, resumable, fresh };
+
+RunState state_of(const fs::path& folder) {
+  if (study::read_run(folder)) return RunState::finished;
+  if (fs::exists(folder / "checkpoint.bin")) return RunState::resumable;
+  return RunState::fresh;
+}
+
+struct Child {
+  const StudyRun* run;
+  pid_t pid;
+  Clock::time_point started;
+};
+
+/// Starts `dempack pack` for one run, stdout and stderr to its log.
+pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads) {
+  const fs::path folder = dir / "scenarios" / r.folder;
+  std::vector<std::string> args = {"dempack", "pack"};
+  if (state_of(folder) == RunState::resumable) {
+    args.insert(args.end(), {"--resume", folder.string()});
+  } else {
+    fs::create_directories(folder);
+    Scenario s = r.scenario;
+    s.output.out_dir = folder.string();
+    std::ofstream(folder / "scenario.toml") << s.to_toml();
+    // --force: the folder holds only the scenario.toml written here (or the remains of a run
+    // killed before its first checkpoint).
+    args.insert(args.end(), {(folder / "scenario.toml").string(), "--out", folder.string(), "--force"});
+  }
+  args.insert(args.end(), {"--threads", std::to_string(threads), "--no-plots"});
+  const std::string exe = (program_dir() / "dempack").string();
+  const std::string log = (dir / "logs" / (r.folder + ".log")).string();
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start a run: fork failed");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int null = ::open("/dev/null", O_RDONLY);
+    if (fd < 0 || null < 0) ::_exit(126);
+    ::dup2(null, 0);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Seconds of wall time a running run still needs, from the last row of its thermo.csv.
+double seconds_left(const fs::path& folder) {
+  std::ifstream in(folder / "thermo.csv");
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const auto cells = study::detail::split_csv_line(last);
+  return cells.size() >= 10 ? study::detail::cell_number(cells[9]) : NAN;
+}
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s)) return "unknown";
+  char buf[64];
+  if (s < 90) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
+
+class Runner {
+ public:
+  Runner(const Study& study, fs::path dir, std::vector<const StudyRun*> todo, std::size_t jobs, std::uint64_t threads)
+      : study_(study), dir_(std::move(dir)), todo_(std::move(todo)), jobs_(jobs), threads_(threads) {}
+
+  /// Runs everything in todo_; returns the number of runs that failed.
+  std::size_t run() {
+    std::size_t next = 0;
+    auto last_line = Clock::now();
+    while (next < todo_.size() || !running_.empty()) {
+      while (g_study_signal == 0 && running_.size() < jobs_ && next < todo_.size()) {
+        const StudyRun* r = todo_[next++];
+        running_.push_back({r, launch(*r, dir_, threads_), Clock::now()});
+      }
+      if (g_study_signal != 0 && !forwarded_) forward_signal();
+      if (g_study_signal != 0) next = todo_.size();
+      // A line when a run ends, and every 10 s: enough to follow, not one per launch.
+      if (reap() || Clock::now() - last_line >= std::chrono::seconds(10)) {
+        progress(todo_.size() - next);
+        last_line = Clock::now();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    if (tty_) std::fputc('\n', stderr);
+    return failed_;
+  }
+
+  bool interrupted() const { return g_study_signal != 0; }
+
+ private:
+  void forward_signal() {
+    for (const Child& c : running_) ::kill(c.pid, SIGTERM);   // each writes a checkpoint and stops
+    forwarded_ = true;
+    std::cerr << "dempack study: stopping: the running scenarios write their checkpoints\n";
+  }
+
+  /// Collects the runs that ended; true when any did.
+  bool reap() {
+    bool any = false;
+    for (auto it = running_.begin(); it != running_.end();) {
+      int status = 0;
+      if (::waitpid(it->pid, &status, WNOHANG) != it->pid) {
+        ++it;
+        continue;
+      }
+      any = true;
+      const double seconds = std::chrono::duration<double>(Clock::now() - it->started).count();
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      const fs::path folder = dir_ / "scenarios" / it->run->folder;
+      if (ok && state_of(folder) == RunState::finished) {
+        ++done_;
+        finished_seconds_ += seconds;
+      } else if (!interrupted()) {
+        ++failed_;
+        std::cerr << (tty_ ? "\n" : "") << "dempack study: " << it->run->folder << " failed (exit status "
+                  << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) << "); see "
+                  << (dir_ / "logs" / (it->run->folder + ".log")).string() << "\n";
+      }
+      it = running_.erase(it);
+    }
+    return any;
+  }
+
+  /// One line for the whole study: done / running / left, and the time left, estimated from the
+  /// runs finished in this session (or, before any has, from the running runs' own estimates).
+  void progress(std::size_t left) const {
+    double running_left = 0, running_total = 0;
+    for (const Child& c : running_) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - c.started).count();
+      double l = seconds_left(dir_ / "scenarios" / c.run->folder);
+      if (!std::isfinite(l)) l = done_ ? std::max(0.0, finished_seconds_ / double(done_) - elapsed) : NAN;
+      running_left += l;
+      running_total += elapsed + l;
+    }
+    const double per_run = done_ ? finished_seconds_ / double(done_)
+                                 : (running_.empty() ? NAN : running_total / double(running_.size()));
+    const double eta = (running_left + double(left) * per_run) / double(jobs_);
+    // On a terminal the line is rewritten in place; in a log each update is a line of its own.
+    std::fprintf(stderr, "%sstudy '%s': %zu done, %zu running, %zu left%s; about %s left%s", tty_ ? "\r\033[K" : "",
+                 study_.name.c_str(), done_, running_.size(), left,
+                 failed_ ? (", " + std::to_string(failed_) + " failed").c_str() : "", duration_text(eta).c_str(),
+                 tty_ ? "" : "\n");
+  }
+
+  const Study& study_;
+  fs::path dir_;
+  std::vector<const StudyRun*> todo_;
+  std::size_t jobs_;
+  std::uint64_t threads_;
+  std::vector<Child> running_;
+  std::size_t done_ = 0, failed_ = 0;
+  double finished_seconds_ = 0;
+  bool forwarded_ = false;
+  bool tty_ = ::isatty(2) != 0;
+};
+
+/// The records of all the study's runs found in `dirs` (the first folder that has a run wins).
+std::vector<std::optional<study::RunRecord>> gather(const std::vector<StudyRun>& runs, const std::vector<fs::path>& dirs) {
+  std::vector<std::optional<study::RunRecord>> records(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    for (const fs::path& d : dirs) {
+      auto r = study::read_run(d / "scenarios" / runs[k].folder);
+      if (!r) continue;
+      if (records[k] && records[k]->state_checksum != r->state_checksum)
+        std::cerr << "dempack study: warning: " << runs[k].folder << " differs between folders (state checksum "
+                  << records[k]->state_checksum << " vs " << r->state_checksum << "); the first is reported\n";
+      if (!records[k]) records[k] = std::move(r);
+    }
+  return records;
+}
+
+void report(const Study& study, const std::vector<StudyRun>& runs, const std::vector<fs::path>& sources,
+            const fs::path& out, bool plots) {
+  const auto records = gather(runs, sources);
+  study::write_report(study, runs, records, out);
+  std::size_t finished = 0;
+  for (const auto& r : records) finished += r.has_value();
+  std::cerr << "dempack study: report of " << finished << " of " << runs.size() << " runs in " << out.string() << "/\n";
+  if (plots && finished > 0) make_figures("study", out);
+  std::cout << (out / "tables.md").string() << "\n";
+}
+
+int run_merge(const Args& a) {
+  if (a.positional().empty()) throw InputError("--merge", "(no folders)", "give the study folders to merge");
+  std::vector<fs::path> dirs;
+  std::optional<Study> study;
+  std::string text;
+  for (const std::string& d : a.positional()) {
+    const fs::path file = fs::path(d) / "study.toml";
+    if (!fs::exists(file)) throw InputError("--merge", d, "is not a study folder (no study.toml)");
+    const std::string t = study::detail::read_file(file);
+    if (study && t != text) throw InputError("--merge", d, "holds a different study than " + dirs.front().string());
+    if (!study) study = Study::parse_toml(t, file.string(), fs::path(d)), text = t;
+    dirs.emplace_back(d);
+  }
+  const std::vector<StudyRun> runs = study->runs();
+  const fs::path out = a.text("--out", "runs/study-" + study->name + "-merged");
+  fs::create_directories(out);
+  report(*study, runs, dirs, out, !a.has("--no-plots"));
+  return 0;
+}
+
+}  // namespace
+
+int run_study(const std::vector<std::string>& argv) {
+  const Args a(argv, {"--set", "--replicates", "--out", "--only", "--shard", "--jobs", "--threads"},
+               {"--quick", "--reduced", "--print", "--report", "--merge", "--no-plots", "--help"});
+  if (a.has("--help")) {
+    study_help();
+    return 0;
+  }
+  if (a.has("--merge")) {
+    for (const char* f : {"--set", "--replicates", "--only", "--shard", "--jobs", "--threads", "--quick", "--reduced", "--print", "--report"})
+      if (a.has(f)) throw InputError(f, a.text(f, "1"), "cannot be combined with --merge (it reads the shards' own study)");
+    return run_merge(a);
+  }
+  const Study study = build_study(a);
+  const Selection sel = parse_selection(a);
+  const std::vector<StudyRun> runs = study.runs();
+  const std::vector<const StudyRun*> chosen = select(study, runs, sel);
+  const fs::path dir = a.text("--out", "runs/study-" + study.name);
+  if (a.has("--print")) {
+    std::cout << "# study '" << study.name << "': " << chosen.size() << " of " << runs.size() << " runs, folder "
+              << dir.string() << "/scenarios/\n";
+    for (const StudyRun* r : chosen)
+      std::cout << r->index + 1 << " " << r->folder << " seed " << r->scenario.particles.seed << "\n";
+    return 0;
+  }
+  const long jobs = a.integer("--jobs", 1);
+  require(jobs >= 1 && jobs <= 4096, "--jobs", static_cast<double>(jobs), "must be in [1, 4096]");
+  const long cores = std::max(1u, std::thread::hardware_concurrency());
+  const long threads = a.integer("--threads", std::max(1L, cores / jobs));
+  require(threads >= 1 && threads <= 4096, "--threads", static_cast<double>(threads), "must be in [1, 4096]");
+  if (!a.has("--report")) check_runs(chosen);
+  claim_folder(study, dir);
+
+  std::vector<const StudyRun*> todo;
+  std::size_t already = 0;
+  for (const StudyRun* r : chosen) {
+    if (state_of(dir / "scenarios" / r->folder) == RunState::finished) ++already;
+    else todo.push_back(r);
+  }
+  std::size_t failed = 0;
+  bool interrupted = false;
+  if (!a.has("--report")) {
+    std::cerr << "dempack study: '" << study.name << "': " << chosen.size() << " of " << runs.size() << " runs selected, "
+              << already << " already finished, " << todo.size() << " to run, " << jobs << " at a time x " << threads
+              << " thread(s); folder " << dir.string() << "/\n";
+    if (!study.physics_note.empty()) std::cerr << "dempack study: " << study.physics_note << "\n";
+    std::signal(SIGINT, on_study_signal);
+    std::signal(SIGTERM, on_study_signal);
+    Runner runner(study, dir, todo, static_cast<std::size_t>(jobs), static_cast<std::uint64_t>(threads));
+    failed = runner.run();
+    interrupted = runner.interrupted();
+  }
+  report(study, runs, {dir}, dir, !a.has("--no-plots") && !interrupted);
+  if (interrupted) {
+    std::cerr << "dempack study: interrupted; the same command continues where it stopped\n";
+    return 128 + static_cast<int>(g_study_signal);
+  }
+  if (failed) {
+    std::cerr << "dempack study: " << failed << " run(s) failed (see logs/)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace dempack::cli

@@ -1,0 +1,578 @@
+#pragma once
+// The report of a study: what every finished run left in its folder (summary.json, rdf.csv, the
+// force distributions), gathered per grid cell into means with 95% confidence intervals over the
+// replicates, beside the paper's values, as CSV files (read by scripts/dempack_plot.py) and
+// Markdown tables in the paper's layout.
+//
+//   study_info.csv    key,value: name, replicates, physics_note, confidence, runs, finished
+//   axes.csv          axis,position,label,numeric_value,paper_label
+//   definitions.csv   quantity,definition
+//   results.csv       one row per run: its axis labels, replicate, seed, stop, every quantity
+//   cells.csv         one row per grid cell and quantity: replicates, mean, CI, paper, difference
+//   curves_rdf.csv    <axes>,replicate,r_over_d,g
+//   curves_force.csv  <axes>,replicate,kind,f_lo_N,f_hi_N,f_mid_over_mean,count,probability_density_per_N
+//   tables.md         Tables 2-7 in the paper's layout (studies with the paper's four axes), or one
+//                     table per quantity; table_<N>[_<condition>].csv the same in CSV
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <dempack/io/json.hpp>
+#include <dempack/io/study.hpp>
+#include <dempack/study/paper_tables.hpp>
+#include <dempack/study/statistics.hpp>
+
+namespace dempack::study {
+
+namespace fs = std::filesystem;
+
+/// A reported quantity: its column name, where summary.json holds it, and what it means.
+struct Quantity {
+  std::string_view name;
+  std::vector<std::string_view> path;   ///< below "analysis"
+  std::string_view definition;
+};
+
+inline const std::vector<Quantity>& quantities() {
+  static const std::vector<Quantity> q = {
+      {"porosity", {"paper_comparable", "porosity"},
+       "bed porosity 1 - V_solid / (A h_bed), h_bed where the smoothed solid fraction falls to half its bulk value "
+       "(the paper's Tables 2-5)"},
+      {"coordination_number", {"paper_comparable", "coordination_number"},
+       "mean number of particle-particle contacts per particle, all particles, contact when the centre distance is "
+       "below 1.01 (r_i + r_j) (the paper's Tables 2-5)"},
+      {"mean_net_force_N", {"paper_comparable", "mean_net_force_per_particle_N"},
+       "mean over particles of |sum of the contact forces on the particle| (gravity excluded), N (the paper's "
+       "Tables 6-7)"},
+      {"mean_contact_force_N", {"paper_comparable", "mean_contact_force_N"},
+       "mean |F| over particle-particle contacts, N"},
+      {"porosity_bulk", {"porosity", "bulk", "porosity"},
+       "porosity of the bulk region, two mean diameters away from walls, floor and surface"},
+      {"porosity_top", {"porosity", "top", "porosity"}, "1 - V_solid / (A h_top), h_top the highest sphere top"},
+      {"coordination_with_walls", {"coordination", "mean_with_walls"},
+       "mean contacts per particle counting wall contacts (centre-wall distance below 1.01 r_i)"},
+      {"coordination_without_rattlers", {"coordination", "mean_without_rattlers"},
+       "mean particle-particle contacts over particles with at least one"},
+      {"rdf_first_peak_r_over_d", {"rdf", "first_peak_r_over_d"}, "position of the RDF's first peak, mean diameters"},
+  };
+  return q;
+}
+
+struct ForceBin {
+  std::string kind;   ///< pair | wall | net
+  double f_lo = NAN, f_hi = NAN, f_mid_over_mean = NAN, count = NAN, density = NAN;
+};
+
+/// What a finished run left in its folder.
+struct RunRecord {
+  std::string stop_reason;
+  std::string state_checksum;
+  double particles = NAN, steps = NAN, simulated_time = NAN, wall_seconds = NAN, final_mean_speed = NAN;
+  std::vector<double> values;                        ///< parallel to quantities()
+  std::vector<std::pair<double, double>> rdf;        ///< r / d, g
+  std::vector<ForceBin> forces;
+};
+
+namespace detail {
+
+inline std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A CSV file as its header and rows of cells (the plain CSV dempack writes: no quoting).
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  std::size_t column(std::string_view name, const fs::path& file) const {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return k;
+    throw std::runtime_error(file.string() + " has no column " + std::string(name));
+  }
+};
+
+inline std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (std::size_t k = 0; k <= line.size(); ++k)
+    if (k == line.size() || line[k] == ',') cells.push_back(line.substr(start, k - start)), start = k + 1;
+  return cells;
+}
+
+inline Csv read_csv(const fs::path& p) {
+  std::istringstream in(read_file(p));
+  Csv c;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (c.header.empty()) c.header = split_csv_line(line);
+    else c.rows.push_back(split_csv_line(line));
+  }
+  return c;
+}
+
+inline double cell_number(const std::string& s) {
+  if (s.empty() || s == "nan") return NAN;
+  return std::strtod(s.c_str(), nullptr);
+}
+
+/// Shortest text that reads back exactly ("" for NaN: an empty CSV cell).
+inline std::string num(double v) {
+  if (std::isnan(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 6; digits < 17; ++digits) {
+    char shorter[40];
+    std::snprintf(shorter, sizeof shorter, "%.*g", digits, v);
+    if (std::strtod(shorter, nullptr) == v) return shorter;
+  }
+  return buf;
+}
+
+/// A number for a Markdown table, to `digits` significant digits.
+inline std::string short_num(double v, int digits = 3) {
+  if (std::isnan(v)) return "-";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+inline void read_curves(const fs::path& dir, RunRecord& r) {
+  if (fs::exists(dir / "rdf.csv")) {
+    const Csv c = read_csv(dir / "rdf.csv");
+    const std::size_t x = c.column("r_over_d", dir / "rdf.csv"), g = c.column("g", dir / "rdf.csv");
+    for (const auto& row : c.rows) r.rdf.emplace_back(cell_number(row.at(x)), cell_number(row.at(g)));
+  }
+  for (const auto& [kind, file] : {std::pair{"pair", "force_distribution_pair.csv"}, {"wall", "force_distribution_wall.csv"},
+                                   {"net", "net_force_distribution.csv"}}) {
+    const fs::path p = dir / file;
+    if (!fs::exists(p)) continue;
+    const Csv c = read_csv(p);
+    const std::size_t lo = c.column("f_lo_N", p), hi = c.column("f_hi_N", p), mid = c.column("f_mid_over_mean", p),
+                      n = c.column("count", p), d = c.column("probability_density_per_N", p);
+    for (const auto& row : c.rows)
+      r.forces.push_back({kind, cell_number(row.at(lo)), cell_number(row.at(hi)), cell_number(row.at(mid)),
+                          cell_number(row.at(n)), cell_number(row.at(d))});
+  }
+}
+
+}  // namespace detail
+
+/// The record of the run in `dir`, or nothing when it has not finished (no summary.json, or one
+/// written when the run was interrupted). A damaged summary throws, naming the file.
+inline std::optional<RunRecord> read_run(const fs::path& dir) {
+  const fs::path file = dir / "summary.json";
+  if (!fs::exists(file)) return std::nullopt;
+  json::Value s;
+  try {
+    s = json::parse(detail::read_file(file));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  const json::Value* stop = s.find("stop_reason");
+  if (!stop || !stop->is_string() || stop->string() == "signal") return std::nullopt;
+  const json::Value* analysis = s.find("analysis");
+  if (!analysis) throw std::runtime_error(file.string() + ": a finished run without \"analysis\"");
+  RunRecord r;
+  r.stop_reason = stop->string();
+  const auto number = [&](std::string_view key) {
+    const json::Value* v = s.find(key);
+    return v && v->is_number() ? v->number() : NAN;
+  };
+  r.particles = number("particles");
+  r.steps = number("steps");
+  r.simulated_time = number("simulated_time");
+  r.wall_seconds = number("wall_seconds");
+  r.final_mean_speed = number("final_mean_speed");
+  if (const json::Value* c = s.find("state_checksum"); c && c->is_string()) r.state_checksum = c->string();
+  for (const Quantity& q : quantities()) {
+    const json::Value* v = analysis->find_path(q.path);
+    r.values.push_back(v && v->is_number() ? v->number() : NAN);
+  }
+  detail::read_curves(dir, r);
+  return r;
+}
+
+/// A grid cell: one point of the grid, all its replicates.
+struct Cell {
+  std::vector<std::size_t> value;                ///< per axis
+  std::vector<const RunRecord*> replicates;      ///< the finished ones
+  std::vector<Estimate> estimate;                ///< parallel to quantities()
+  std::vector<double> paper;                     ///< parallel to quantities(); NaN: none
+};
+
+/// The paper's four axes, when the study has them all (the paper's tables and figures need them).
+struct PaperAxes {
+  const StudyAxis* radius = nullptr;
+  const StudyAxis* distribution = nullptr;
+  const StudyAxis* model = nullptr;
+  const StudyAxis* cohesion = nullptr;
+  std::size_t ir = 0, id = 0, im = 0, ic = 0;   ///< their positions
+
+  explicit PaperAxes(const Study& s) {
+    for (std::size_t a = 0; a < s.axes.size(); ++a) {
+      const std::string& n = s.axes[a].name;
+      if (n == "radius") radius = &s.axes[a], ir = a;
+      if (n == "distribution") distribution = &s.axes[a], id = a;
+      if (n == "model") model = &s.axes[a], im = a;
+      if (n == "cohesion") cohesion = &s.axes[a], ic = a;
+    }
+  }
+  bool complete() const { return radius && distribution && model && cohesion; }
+};
+
+/// The paper's value of quantity `q` at a grid point, NaN when the paper has none.
+inline double paper_value_of(const Study& s, const PaperAxes& pa, const std::vector<std::size_t>& value,
+                             std::string_view q) {
+  if (!pa.complete()) return NAN;
+  std::string_view paper_q = q == "mean_net_force_N" ? "mean_net_contact_force_N" : q;
+  const auto label = [&](std::size_t axis) -> const std::string& { return s.axes[axis].values[value[axis]].paper; };
+  return paper_value(label(pa.im), label(pa.ic), label(pa.ir), label(pa.id), paper_q).value;
+}
+
+/// Groups the records (parallel to `runs`; nullopt = not finished) into cells, in grid order.
+inline std::vector<Cell> make_cells(const Study& s, const std::vector<StudyRun>& runs,
+                                    const std::vector<std::optional<RunRecord>>& records) {
+  std::vector<Cell> cells;
+  const PaperAxes pa(s);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (cells.empty() || cells.back().value != runs[k].value) cells.push_back({runs[k].value, {}, {}, {}});
+    if (records[k]) cells.back().replicates.push_back(&*records[k]);
+  }
+  for (Cell& c : cells)
+    for (std::size_t q = 0; q < quantities().size(); ++q) {
+      std::vector<double> v;
+      for (const RunRecord* r : c.replicates) v.push_back(r->values[q]);
+      c.estimate.push_back(estimate(v));
+      c.paper.push_back(paper_value_of(s, pa, c.value, quantities()[q].name));
+    }
+  return cells;
+}
+
+namespace detail {
+
+class CsvOut {
+ public:
+  CsvOut(const fs::path& p, const std::string& header) : os_(p) {
+    if (!os_) throw std::runtime_error("cannot write " + p.string());
+    os_ << header << "\n";
+  }
+  /// A cell with a comma or a quote is quoted (RFC 4180), as Python's csv module reads it.
+  void row(const std::vector<std::string>& cells) {
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (k) os_ << ",";
+      if (cells[k].find_first_of(",\"\n") == std::string::npos) {
+        os_ << cells[k];
+        continue;
+      }
+      os_ << '"';
+      for (char c : cells[k]) os_ << (c == '"' ? "\"\"" : std::string(1, c));
+      os_ << '"';
+    }
+    os_ << "\n";
+  }
+ private:
+  std::ofstream os_;
+};
+
+inline std::string axis_header(const Study& s) {
+  std::string h;
+  for (const auto& a : s.axes) h.append(h.empty() ? "" : ",").append(a.name);
+  return h;
+}
+
+inline std::vector<std::string> axis_labels(const Study& s, const std::vector<std::size_t>& value) {
+  std::vector<std::string> out;
+  for (std::size_t a = 0; a < s.axes.size(); ++a) out.push_back(s.axes[a].values[value[a]].label);
+  return out;
+}
+
+/// (mean - paper) / CI half-width: how many CI half-widths dempack is from the paper.
+inline double diff_over_ci(const Estimate& e, double paper) { return (e.mean - paper) / e.half_width; }
+
+inline void write_info(const Study& s, std::size_t runs, std::size_t finished, const fs::path& dir) {
+  CsvOut f(dir / "study_info.csv", "key,value");
+  f.row({"name", s.name});
+  f.row({"replicates", std::to_string(s.replicates)});
+  f.row({"physics_note", s.physics_note});
+  f.row({"confidence", "95% CI, Student t over replicates"});
+  f.row({"runs", std::to_string(runs)});
+  f.row({"finished", std::to_string(finished)});
+}
+
+inline void write_axes(const Study& s, const fs::path& dir) {
+  CsvOut f(dir / "axes.csv", "axis,position,label,numeric_value,paper_label");
+  for (const auto& a : s.axes)
+    for (std::size_t k = 0; k < a.values.size(); ++k)
+      f.row({a.name, std::to_string(k), a.values[k].label, num(a.values[k].numeric), a.values[k].paper});
+  CsvOut d(dir / "definitions.csv", "quantity,definition");
+  for (const Quantity& q : quantities()) d.row({std::string(q.name), std::string(q.definition)});
+}
+
+inline void write_results(const Study& s, const std::vector<StudyRun>& runs,
+                          const std::vector<std::optional<RunRecord>>& records, const fs::path& dir) {
+  std::string h = "folder," + axis_header(s) + ",replicate,seed,status,stop_reason,particles,steps,simulated_time_s,"
+                  "wall_seconds,final_mean_speed_m_s,state_checksum";
+  for (const Quantity& q : quantities()) h.append(",").append(q.name);
+  CsvOut f(dir / "results.csv", h);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    std::vector<std::string> row = {runs[k].folder};
+    for (auto& l : axis_labels(s, runs[k].value)) row.push_back(l);
+    row.push_back(std::to_string(runs[k].replicate));
+    row.push_back(std::to_string(runs[k].scenario.particles.seed));
+    const auto& r = records[k];
+    row.push_back(r ? "finished" : "missing");
+    row.push_back(r ? r->stop_reason : "");
+    for (double v : {r ? r->particles : NAN, r ? r->steps : NAN, r ? r->simulated_time : NAN, r ? r->wall_seconds : NAN,
+                     r ? r->final_mean_speed : NAN})
+      row.push_back(num(v));
+    row.push_back(r ? r->state_checksum : "");
+    for (std::size_t q = 0; q < quantities().size(); ++q) row.push_back(r ? num(r->values[q]) : "");
+    f.row(row);
+  }
+}
+
+inline void write_cells(const Study& s, const std::vector<Cell>& cells, const fs::path& dir) {
+  CsvOut f(dir / "cells.csv",
+           axis_header(s) + ",quantity,replicates,mean,ci95_half,ci95_low,ci95_high,paper,diff_over_ci");
+  for (const Cell& c : cells) {
+    if (c.replicates.empty()) continue;
+    for (std::size_t q = 0; q < quantities().size(); ++q) {
+      const Estimate& e = c.estimate[q];
+      std::vector<std::string> row = axis_labels(s, c.value);
+      row.insert(row.end(), {std::string(quantities()[q].name), std::to_string(e.count), num(e.mean),
+                             num(e.half_width), num(e.low()), num(e.high()), num(c.paper[q]),
+                             num(diff_over_ci(e, c.paper[q]))});
+      f.row(row);
+    }
+  }
+}
+
+inline void write_curves(const Study& s, const std::vector<StudyRun>& runs,
+                         const std::vector<std::optional<RunRecord>>& records, const fs::path& dir) {
+  CsvOut rdf(dir / "curves_rdf.csv", axis_header(s) + ",replicate,r_over_d,g");
+  CsvOut force(dir / "curves_force.csv", axis_header(s) +
+                                             ",replicate,kind,f_lo_N,f_hi_N,f_mid_over_mean,count,probability_density_per_N");
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (!records[k]) continue;
+    std::vector<std::string> labels = axis_labels(s, runs[k].value);
+    labels.push_back(std::to_string(runs[k].replicate));
+    for (const auto& [x, g] : records[k]->rdf) {
+      auto row = labels;
+      row.insert(row.end(), {num(x), num(g)});
+      rdf.row(row);
+    }
+    for (const ForceBin& b : records[k]->forces) {
+      auto row = labels;
+      row.insert(row.end(), {b.kind, num(b.f_lo), num(b.f_hi), num(b.f_mid_over_mean), num(b.count), num(b.density)});
+      force.row(row);
+    }
+  }
+}
+
+/// A Markdown cell: dempack's value with its CI, the paper's, and their difference in CIs.
+inline std::string md_cell(const Estimate& e, double paper, int digits) {
+  std::string s = e.count == 0 ? "not run" : short_num(e.mean, digits);
+  if (!std::isnan(e.half_width)) s += " ± " + short_num(e.half_width, 2);
+  if (!std::isnan(paper)) {
+    s += " (paper " + short_num(paper, digits);
+    if (!std::isnan(e.half_width) && e.half_width > 0) s += "; " + short_num(diff_over_ci(e, paper), 2) + " CI";
+    s += ")";
+  }
+  return s;
+}
+
+inline std::size_t quantity_index(std::string_view name) {
+  for (std::size_t q = 0; q < quantities().size(); ++q)
+    if (quantities()[q].name == name) return q;
+  throw std::logic_error("no quantity " + std::string(name));
+}
+
+/// The cell with exactly these axis values, or nullptr.
+inline const Cell* find_cell(const std::vector<Cell>& cells, const std::vector<std::size_t>& value) {
+  for (const Cell& c : cells)
+    if (c.value == value) return &c;
+  return nullptr;
+}
+
+/// One paper table: rows radius, column groups (quantity, condition) x distribution.
+struct TableSpec {
+  int number;
+  std::string model;                                     ///< model label
+  std::vector<std::pair<std::string, std::string>> groups;  ///< (quantity, cohesion label)
+  std::string title, tag;
+};
+
+inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
+  std::vector<TableSpec> specs;
+  const auto labels_with_paper = [&](std::string_view paper) {
+    std::vector<std::string> out;
+    for (const auto& v : pa.cohesion->values)
+      if (v.paper == paper) out.push_back(v.label);
+    return out;
+  };
+  const std::vector<std::string> cohesive = labels_with_paper("cohesion"), none = labels_with_paper("none");
+  for (const auto& m : pa.model->values) {
+    const bool hertz = m.paper == "hertz", hooke = m.paper == "hooke";
+    if (!hertz && !hooke) continue;
+    const std::string model_name = hertz ? "the modified Gran-Hertz-History model" : "Gran-Hooke-History model";
+    for (const auto& c : cohesive)
+      specs.push_back({hertz ? 2 : 3, m.label, {{"porosity", c}, {"coordination_number", c}},
+                       "Porosity and coordination number for " + model_name + " (cohesion: " + c + ")", c});
+    for (const auto& c : none)
+      specs.push_back({hertz ? 4 : 5, m.label, {{"porosity", c}, {"coordination_number", c}},
+                       "Porosity and coordination number for " + model_name + " without cohesion", c});
+    for (const auto& c : cohesive)
+      for (const auto& n : none)
+        specs.push_back({hertz ? 6 : 7, m.label, {{"mean_net_force_N", c}, {"mean_net_force_N", n}},
+                         "Magnitude of mean net contact force (N) for " + model_name + " (cohesion: " + c + ")", c});
+  }
+  return specs;
+}
+
+/// A study with more axes than the paper's four shows, in these tables, the first value of each
+/// other axis (cells.csv has them all).
+inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::vector<Cell>& cells,
+                               std::ostream& md, const fs::path& dir) {
+  const std::size_t nd = pa.distribution->values.size();
+  const std::vector<std::size_t> base(s.axes.size(), 0);
+  for (const TableSpec& t : paper_table_specs(pa)) {
+    // The cells of each row (radius), group and distribution; rows and tables without any run
+    // are left out.
+    const auto point = [&](std::size_t r, std::size_t d, const std::string& condition) {
+      std::vector<std::size_t> v = base;
+      v[pa.ir] = r;
+      v[pa.id] = d;
+      v[pa.im] = static_cast<std::size_t>(pa.model->find(t.model) - pa.model->values.data());
+      v[pa.ic] = static_cast<std::size_t>(pa.cohesion->find(condition) - pa.cohesion->values.data());
+      return v;
+    };
+    std::vector<std::vector<const Cell*>> rows(pa.radius->values.size());
+    bool any = false;
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      for (const auto& group : t.groups)
+        for (std::size_t d = 0; d < nd; ++d) {
+          const Cell* c = find_cell(cells, point(r, d, group.second));
+          if (c && c->replicates.empty()) c = nullptr;
+          rows[r].push_back(c);
+          any = any || c;
+        }
+    if (!any) continue;
+    const bool two_conditions = t.groups[0].second != t.groups[1].second;
+    const std::string csv_name = "table_" + std::to_string(t.number) +
+                                 (t.tag == "cohesion" || t.tag == "none" ? "" : "_" + t.tag) + ".csv";
+    md << "\n### Table " << t.number << ": " << t.title << "\n\n";
+    if (t.groups[0].first == "porosity")
+      md << "Porosity: " << quantities()[0].definition << ". Coordination number: " << quantities()[1].definition;
+    else
+      md << "Net force: " << quantities()[2].definition;
+    md << ". Other definitions: cells.csv and definitions.csv. CSV: " << csv_name << ".\n\n";
+    std::string csv_header = "radius";
+    md << "| Radius (" << (pa.radius->unit.empty() ? "label" : pa.radius->unit) << ") |";
+    for (const auto& [q, cond] : t.groups)
+      for (const auto& d : pa.distribution->values) {
+        md << " " << q << (two_conditions ? ", " + cond : "") << ", " << d.label << " |";
+        const std::string col = q + "_" + cond + "_" + d.label;
+        csv_header += "," + col + "," + col + "_ci95_half," + col + "_paper," + col + "_diff_over_ci";
+      }
+    md << "\n|---|\n";   // fix_separators gives it one cell per column
+    CsvOut csv(dir / csv_name, csv_header);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      bool row_has_run = false;
+      for (const Cell* c : rows[r]) row_has_run = row_has_run || c;
+      if (!row_has_run) continue;
+      std::vector<std::string> csv_row = {pa.radius->values[r].label};
+      std::string line = "| ";
+      line.append(pa.radius->values[r].label).append(" |");
+      std::size_t k = 0;
+      for (const auto& group : t.groups) {
+        const std::size_t qi = quantity_index(group.first);
+        for (std::size_t d = 0; d < nd; ++d, ++k) {
+          const Cell* c = rows[r][k];
+          const Estimate e = c ? c->estimate[qi] : Estimate{};
+          const double paper = paper_value_of(s, pa, point(r, d, group.second), group.first);
+          line.append(" ").append(md_cell(e, paper, 3)).append(" |");
+          csv_row.insert(csv_row.end(), {num(e.mean), num(e.half_width), num(paper), num(diff_over_ci(e, paper))});
+        }
+      }
+      md << line << "\n";
+      csv.row(csv_row);
+    }
+  }
+}
+
+inline void write_generic_tables(const Study& s, const std::vector<Cell>& cells, std::ostream& md) {
+  for (std::size_t q = 0; q < quantities().size(); ++q) {
+    md << "\n### " << quantities()[q].name << "\n\n" << quantities()[q].definition << ".\n\n|";
+    for (const auto& a : s.axes) md << " " << a.name << " |";
+    md << " value |\n|";
+    for (std::size_t a = 0; a <= s.axes.size(); ++a) md << "---|";
+    md << "\n";
+    for (const Cell& c : cells) {
+      md << "|";
+      for (auto& l : axis_labels(s, c.value)) md << " " << l << " |";
+      md << " " << md_cell(c.estimate[q], c.paper[q], 4) << " |\n";
+    }
+  }
+}
+
+/// Gives each table's separator row ("|---|" placeholder) one cell per header column.
+inline std::string fix_separators(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out, previous;
+  while (std::getline(in, line)) {
+    if (line.rfind("|---|", 0) == 0 && previous.rfind("|", 0) == 0) {
+      std::size_t columns = 0;
+      for (char ch : previous) columns += ch == '|';
+      line = "|";
+      for (std::size_t k = 1; k < columns; ++k) line += "---|";
+    }
+    out += line + "\n";
+    previous = line;
+  }
+  return out;
+}
+
+}  // namespace detail
+
+/// Writes every report file of the study into `dir`. `runs` are all the study's runs, `records`
+/// what was found for each (nullopt: not finished or not run here).
+inline void write_report(const Study& s, const std::vector<StudyRun>& runs,
+                         const std::vector<std::optional<RunRecord>>& records, const fs::path& dir) {
+  fs::create_directories(dir);
+  std::size_t finished = 0;
+  for (const auto& r : records) finished += r.has_value();
+  const std::vector<Cell> cells = make_cells(s, runs, records);
+  detail::write_info(s, runs.size(), finished, dir);
+  detail::write_axes(s, dir);
+  detail::write_results(s, runs, records, dir);
+  detail::write_cells(s, cells, dir);
+  detail::write_curves(s, runs, records, dir);
+
+  std::ostringstream md;
+  md << "# Study '" << s.name << "'\n\n";
+  if (!s.physics_note.empty()) md << "**" << s.physics_note << ".**\n\n";
+  md << finished << " of " << runs.size() << " runs finished; K = " << s.replicates
+     << " replicate(s) per cell; values are means" << (s.replicates > 1 ? " ± the 95% CI half-width (Student t over replicates)" : "")
+     << "; \"paper\" is Tayeb et al. 2015 as printed" << (s.replicates > 1 ? ", and the difference is in CI half-widths" : "")
+     << ".\n";
+  const PaperAxes pa(s);
+  if (pa.complete()) detail::write_paper_tables(s, pa, cells, md, dir);
+  else detail::write_generic_tables(s, cells, md);
+  std::ofstream(dir / "tables.md") << detail::fix_separators(md.str());
+}
+
+}  // namespace dempack::study

@@ -1,0 +1,278 @@
+// `dempack study` end to end: the run list, bad input refused before any work, a --quick subset
+// with every table and figure, shards plus a merge equal to one run, and an interrupted study
+// that continues to the same bits.
+#include <doctest/doctest.h>
+
+#include "support/run_dempack.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using dempack::test::read_text;
+using dempack::test::run_dempack;
+
+namespace {
+
+/// 2 models x 2 cohesion conditions x 2 replicates of a 40-sphere bed that lands in 1.2 ms.
+const char* tiny_study = R"(name = "tiny"
+base = "default"
+set = ["particles.count=40", "box.x=0.6e-3", "box.y=0.6e-3", "run.gravity=2000", "run.max_time=0.0016",
+       "output.snapshot_every_steps=0", "output.progress_every_steps=40000"]
+replicates = 2
+
+[[axis]]
+name = "model"
+key = "model.normal"
+values = ["hertz", "hooke"]
+
+[[axis]]
+name = "cohesion"
+[[axis.condition]]
+label = "cohesion"
+set = ["model.cohesion=sjkr+vdw"]
+when = { "model=hooke" = ["model.cohesion=sjkr"] }
+[[axis.condition]]
+label = "none"
+set = ["model.cohesion=none"]
+)";
+
+std::string write_tiny(const std::string& name) {
+  const std::string file = name + ".toml";
+  std::ofstream(file) << tiny_study;
+  return file;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+/// A CSV file as rows of column name -> cell.
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
+  const auto all = lines(read_text(p.string()));
+  std::vector<std::map<std::string, std::string>> rows;
+  if (all.empty()) return rows;
+  const auto header = cells(all[0]);
+  for (std::size_t k = 1; k < all.size(); ++k) {
+    const auto c = cells(all[k]);
+    std::map<std::string, std::string> row;
+    for (std::size_t j = 0; j < header.size(); ++j) row[header[j]] = j < c.size() ? c[j] : "";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// results.csv without the columns that measure wall time.
+std::string results_without_timing(const fs::path& dir) {
+  std::string out;
+  for (auto row : read_csv(dir / "results.csv")) {
+    row.erase("wall_seconds");
+    for (const auto& [k, v] : row) out += k + "=" + v + ";";
+    out += "\n";
+  }
+  return out;
+}
+
+/// As the program looks for it (examples/dempack/figures.hpp): Debian's python3 first.
+bool matplotlib_present() {
+  return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0 ||
+         std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") == 0;
+}
+
+bool is_png(const fs::path& p) {
+  const std::string t = read_text(p.string());
+  return t.size() > 10000 && t.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+}
+
+}  // namespace
+
+TEST_CASE("study --print lists the paper's 60 runs; --only and --shard select disjoint shares") {
+  const auto all = run_dempack("study", {"--print"});
+  REQUIRE(all.status == 0);
+  const auto rows = lines(all.out);
+  REQUIRE(rows.size() == 61);   // a header line and 60 runs
+  CHECK(rows[1] == "1 radius75_monosized_hertz_cohesion_rep1 seed 1");
+
+  const auto hooke = run_dempack("study", {"--print", "--only", "model=hooke", "--only", "radius=75", "--only", "radius=120"});
+  REQUIRE(hooke.status == 0);
+  CHECK(lines(hooke.out).size() == 1 + 12);
+  const auto by_key = run_dempack("study", {"--print", "--only", "particles.mean_radius=7.5e-5", "--replicates", "2"});
+  REQUIRE(by_key.status == 0);
+  CHECK(lines(by_key.out).size() == 1 + 24);
+
+  std::map<std::string, int> seen;
+  for (const char* shard : {"1/3", "2/3", "3/3"}) {
+    const auto r = run_dempack("study", {"--print", "--shard", shard});
+    REQUIRE(r.status == 0);
+    const auto l = lines(r.out);
+    CHECK(l.size() == 1 + 20);
+    for (std::size_t k = 1; k < l.size(); ++k) ++seen[l[k]];
+  }
+  CHECK(seen.size() == 60);
+  for (const auto& [run, count] : seen) CHECK(count == 1);
+}
+
+TEST_CASE("study: bad input is refused before any work, naming the flag or field") {
+  const auto check = [](std::vector<std::string> args, const std::string& names) {
+    args.push_back("--out");
+    args.push_back("study_refused");
+    const auto r = run_dempack("study", args);
+    CAPTURE(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(names) != std::string::npos);
+    CHECK_FALSE(fs::exists("study_refused"));
+  };
+  check({"--shard", "0/3"}, "--shard");
+  check({"--shard", "4/3"}, "--shard");
+  check({"--only", "model=hoke"}, "hoke");
+  check({"--only", "particles.colour=red"}, "particles.colour");
+  check({"--replicates", "0"}, "--replicates");
+  check({"--set", "run.dt=1e-6"}, "dt");
+  check({"--set", "particles.count=0"}, "particles.count");
+  check({"--set", "particles.mean_radius=1e-4"}, "--only radius");   // an axis key: each run sets it
+  check({"--quick", "--reduced"}, "--quick");
+  check({"no_such_study.toml"}, "no_such_study.toml");
+  std::ofstream("broken_study.toml") << "name = \"b\"\n[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [1e-4, \n";
+  check({"broken_study.toml"}, "broken_study.toml");
+}
+
+TEST_CASE("study --quick on a 12-scenario subset writes every table and figure") {
+  const fs::path dir = "study_quick";
+  fs::remove_all(dir);
+  // The 75 and 120 um rows of Hertz, both cohesion conditions; the cap is cut to 10 ms so that the
+  // test also runs under the sanitizers (the tables and figures are the point, not the physics).
+  const std::vector<std::string> args = {"--quick", "--only", "radius=75", "--only", "radius=120", "--only", "model=hertz",
+                                         "--set", "run.max_time=0.01", "--jobs", "2", "--threads", "1", "--out", dir.string()};
+  const auto r = run_dempack("study", args);
+  CAPTURE(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("12 of 60 runs selected") != std::string::npos);
+
+  const std::string tables = read_text((dir / "tables.md").string());
+  CHECK(tables.find("not the paper's physics") != std::string::npos);
+  CHECK(tables.find("Table 2:") != std::string::npos);
+  CHECK(tables.find("Table 4:") != std::string::npos);
+  CHECK(tables.find("Table 6:") != std::string::npos);
+  CHECK(tables.find("Table 3:") == std::string::npos);   // no Hooke run: no Hooke table
+  CHECK(tables.find("(paper 0.615)") != std::string::npos);   // Table 2, 75 um monosized
+
+  for (const char* t : {"table_2.csv", "table_4.csv", "table_6.csv"}) {
+    CAPTURE(t);
+    const auto rows = read_csv(dir / t);
+    REQUIRE(rows.size() == 2);   // the radii that were run
+    CHECK(rows[0].at("radius") == "75");
+    CHECK(rows[1].at("radius") == "120");
+  }
+  const auto t2 = read_csv(dir / "table_2.csv");
+  const double phi = std::stod(t2[0].at("porosity_cohesion_monosized"));
+  CHECK(phi > 0.2);
+  CHECK(phi < 0.95);
+  CHECK(t2[0].at("porosity_cohesion_monosized_paper") == "0.615");
+  CHECK(std::stod(t2[1].at("coordination_number_cohesion_gaussian")) >= 0);
+
+  const auto cells_csv = read_csv(dir / "cells.csv");
+  CHECK(cells_csv.size() == 12 * 9);
+  const auto results = read_csv(dir / "results.csv");
+  CHECK(results.size() == 60);
+  int finished = 0;
+  for (const auto& row : results) finished += row.at("status") == "finished";
+  CHECK(finished == 12);
+  CHECK(read_csv(dir / "curves_rdf.csv").size() > 12 * 100);
+  CHECK(read_csv(dir / "curves_force.csv").size() > 12);
+  CHECK(read_text((dir / "study_info.csv").string()).find("not the paper's physics") != std::string::npos);
+  CHECK(fs::exists(dir / "scenarios" / "radius75_monosized_hertz_cohesion_rep1" / "scenario.toml"));
+  CHECK(fs::exists(dir / "logs" / "radius75_monosized_hertz_cohesion_rep1.log"));
+
+  if (!matplotlib_present()) {
+    MESSAGE("python3-matplotlib is not installed: the figure files are not checked");
+  } else {
+    for (const char* f : {"fig05_porosity", "fig06_coordination", "fig07_rdf_75um", "fig11_rdf_120um",
+                          "fig12_force_75um_gaussian", "fig13_force_75um_monosized", "fig14_force_75um_uniform"}) {
+      CAPTURE(f);
+      CHECK(is_png(dir / "figures" / (std::string(f) + ".png")));
+      CHECK(fs::exists(dir / "figures" / (std::string(f) + ".svg")));
+    }
+  }
+
+  // The same command again finds everything finished and runs nothing.
+  const auto again = run_dempack("study", args);
+  REQUIRE(again.status == 0);
+  CHECK(again.err.find("12 already finished, 0 to run") != std::string::npos);
+}
+
+TEST_CASE("study: 3 shards and a merge give the report of the study run in one go") {
+  const std::string file = write_tiny("tiny_study");
+  for (const char* d : {"tiny_one", "tiny_s1", "tiny_s2", "tiny_s3", "tiny_merged"}) fs::remove_all(d);
+  const auto one = run_dempack("study", {file, "--out", "tiny_one", "--jobs", "2", "--threads", "1", "--no-plots"});
+  CAPTURE(one.err);
+  REQUIRE(one.status == 0);
+  for (int i = 1; i <= 3; ++i) {
+    const auto s = run_dempack("study", {file, "--shard", std::to_string(i) + "/3", "--out", "tiny_s" + std::to_string(i),
+                                         "--threads", "1", "--no-plots"});
+    CAPTURE(s.err);
+    REQUIRE(s.status == 0);
+  }
+  const auto m = run_dempack("study", {"--merge", "tiny_s1", "tiny_s2", "tiny_s3", "--out", "tiny_merged", "--no-plots"});
+  CAPTURE(m.err);
+  REQUIRE(m.status == 0);
+  for (const char* f : {"cells.csv", "curves_rdf.csv", "curves_force.csv", "tables.md", "axes.csv", "study_info.csv"}) {
+    CAPTURE(f);
+    CHECK(read_text((fs::path("tiny_merged") / f).string()) == read_text((fs::path("tiny_one") / f).string()));
+  }
+  CHECK(results_without_timing("tiny_merged") == results_without_timing("tiny_one"));
+  const auto cells_csv = read_csv(fs::path("tiny_one") / "cells.csv");
+  REQUIRE(!cells_csv.empty());
+  CHECK(cells_csv[0].at("replicates") == "2");
+  CHECK(!cells_csv[0].at("ci95_half").empty());
+
+  // A shard alone reports only its own runs; merging two studies that differ is refused.
+  CHECK(read_csv(fs::path("tiny_s1") / "results.csv").size() == 8);
+  std::ofstream("other_study.toml") << std::string(tiny_study).replace(std::string(tiny_study).find("replicates = 2"), 14, "replicates = 1");
+  const auto other = run_dempack("study", {"other_study.toml", "--out", "tiny_other", "--print"});
+  REQUIRE(other.status == 0);
+  fs::remove_all("tiny_other");
+  fs::create_directories("tiny_other");
+  std::ofstream("tiny_other/study.toml") << "name = \"tiny\"\n";
+  const auto refused = run_dempack("study", {"--merge", "tiny_s1", "tiny_other", "--out", "tiny_refused"});
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("tiny_other") != std::string::npos);
+  // A study folder holds one study: a different definition is refused there.
+  const auto clash = run_dempack("study", {"other_study.toml", "--out", "tiny_one", "--no-plots"});
+  CHECK(clash.status == 2);
+  CHECK(clash.err.find("different study") != std::string::npos);
+}
+
+TEST_CASE("study: interrupted and started again, it finishes with the same bits") {
+  const std::string file = write_tiny("tiny_study_int");
+  for (const char* d : {"tiny_int", "tiny_ref"}) fs::remove_all(d);
+  const auto ref = run_dempack("study", {file, "--out", "tiny_ref", "--jobs", "2", "--threads", "1", "--no-plots"});
+  REQUIRE(ref.status == 0);
+  // SIGINT after a moment: the running scenarios write checkpoints and stop.
+  const std::string cmd = "timeout -s INT 2 " + dempack::test::shell_quote(dempack::test::dempack_program()) + " study " +
+                          file + " --out tiny_int --jobs 2 --threads 1 --no-plots >/dev/null 2>tiny_int.err";
+  const int st = std::system(cmd.c_str());
+  CAPTURE(read_text("tiny_int.err"));
+  CHECK(st != 0);
+  const auto again = run_dempack("study", {file, "--out", "tiny_int", "--jobs", "2", "--threads", "1", "--no-plots"});
+  CAPTURE(again.err);
+  REQUIRE(again.status == 0);
+  CHECK(results_without_timing("tiny_int") == results_without_timing("tiny_ref"));
+}

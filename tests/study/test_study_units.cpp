@@ -1,0 +1,176 @@
+// The study's parts without running anything: Student t quantiles against the t distribution
+// itself, replicate estimates, the paper's tables, the grid and its TOML form, the JSON reader.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <dempack/io/json.hpp>
+#include <dempack/io/study.hpp>
+#include <dempack/study/paper_tables.hpp>
+#include <dempack/study/report.hpp>
+#include <dempack/study/statistics.hpp>
+
+using dempack::InputError;
+using dempack::Study;
+
+namespace {
+
+/// P(T <= t) for Student's t with n degrees of freedom, by Simpson integration of its density
+/// (an independent check of the tabulated quantiles).
+double t_cdf(double t, double n) {
+  const double c = std::exp(std::lgamma((n + 1) / 2) - std::lgamma(n / 2)) / std::sqrt(n * M_PI);
+  const auto pdf = [&](double x) { return c * std::pow(1 + x * x / n, -(n + 1) / 2); };
+  const int steps = 200000;
+  const double h = t / steps;
+  double s = pdf(0) + pdf(t);
+  for (int k = 1; k < steps; ++k) s += (k % 2 ? 4 : 2) * pdf(k * h);
+  return 0.5 + s * h / 3;
+}
+
+std::string error_of(const std::string& toml) {
+  try {
+    Study::parse_toml(toml, "test.toml", ".").runs();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST_CASE("student_t_975 is the 0.975 quantile of Student's t") {
+  for (std::size_t dof : {1, 2, 3, 5, 10, 29, 30, 31, 40, 100}) {
+    CAPTURE(dof);
+    const double t = dempack::study::student_t_975(dof);
+    CHECK(t_cdf(t, static_cast<double>(dof)) == doctest::Approx(0.975).epsilon(2e-6));
+  }
+  CHECK(std::isnan(dempack::study::student_t_975(0)));
+}
+
+TEST_CASE("estimate: mean, sample standard deviation and the t interval, NaN left out") {
+  const auto e = dempack::study::estimate({1.0, 2.0, NAN, 3.0});
+  CHECK(e.count == 3);
+  CHECK(e.mean == doctest::Approx(2.0));
+  CHECK(e.std_dev == doctest::Approx(1.0));
+  CHECK(e.half_width == doctest::Approx(4.302652730 / std::sqrt(3.0)));
+  const auto one = dempack::study::estimate({0.5});
+  CHECK(one.mean == 0.5);
+  CHECK(std::isnan(one.half_width));
+  CHECK(dempack::study::estimate({}).count == 0);
+}
+
+TEST_CASE("the embedded paper tables are data/paper_tables.csv, 180 values") {
+  std::ifstream in(std::string(DEMPACK_SOURCE_DIR) + "/data/paper_tables.csv");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string file = ss.str();
+  while (!file.empty() && file.back() == '\n') file.pop_back();
+  CHECK(file == dempack::study::paper_tables_csv);
+  CHECK(dempack::study::paper_values().size() == 180);
+  // Spot values as printed: Table 3 (Hooke, cohesion) 100 um Gaussian, Table 4, Table 7.
+  CHECK(dempack::study::paper_value("hooke", "cohesion", "100", "gaussian", "porosity").value == 0.476);
+  CHECK(dempack::study::paper_value("hertz", "none", "120", "uniform", "coordination_number").value == 5.50);
+  CHECK(dempack::study::paper_value("hooke", "none", "85", "uniform", "mean_net_contact_force_N").value == 5.46e-7);
+  CHECK(std::isnan(dempack::study::paper_value("hertz", "jkr", "75", "monosized", "porosity").value));
+}
+
+TEST_CASE("the paper's grid: 60 scenarios with the paper's cohesion per model") {
+  const Study s = Study::paper_grid();
+  const auto runs = s.runs();
+  REQUIRE(runs.size() == 60);
+  std::set<std::string> folders;
+  for (const auto& r : runs) folders.insert(r.folder);
+  CHECK(folders.size() == 60);
+  CHECK(runs.front().folder == "radius75_monosized_hertz_cohesion_rep1");
+  CHECK(runs.back().folder == "radius120_gaussian_hooke_none_rep1");
+  for (const auto& r : runs) {
+    CAPTURE(r.folder);
+    CHECK(r.scenario.particles.count == 4500);
+    CHECK(r.scenario.name == r.folder);
+    const std::string& normal = r.scenario.model.normal;
+    const std::string& cohesion = r.scenario.model.cohesion;
+    if (r.folder.find("_none_") != std::string::npos) CHECK(cohesion == "none");
+    else CHECK(cohesion == (normal == "hooke" ? "sjkr" : "sjkr+vdw"));
+  }
+  CHECK(runs[12].scenario.particles.mean_radius == 85e-6);   // 2nd radius after 3 x 2 x 2 runs
+  CHECK(std::string(to_string(runs[4].scenario.particles.distribution)) == "uniform");
+}
+
+TEST_CASE("replicates: K seeds per grid point, innermost") {
+  Study s = Study::paper_grid();
+  s.replicates = 3;
+  const auto runs = s.runs();
+  REQUIRE(runs.size() == 180);
+  CHECK(runs[0].folder == "radius75_monosized_hertz_cohesion_rep1");
+  CHECK(runs[2].folder == "radius75_monosized_hertz_cohesion_rep3");
+  CHECK(runs[2].scenario.particles.seed == runs[0].scenario.particles.seed + 2);
+  CHECK(runs[3].value != runs[2].value);
+}
+
+TEST_CASE("a study's TOML form reads back to the same study") {
+  for (bool quick : {false, true}) {
+    Study s = Study::paper_grid();
+    if (quick) s.make_quick();
+    s.replicates = 2;
+    const std::string text = s.to_toml();
+    const Study back = Study::parse_toml(text, "round trip", ".");
+    CHECK(back.to_toml() == text);
+    const auto a = s.runs(), b = back.runs();
+    REQUIRE(a.size() == b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) CHECK(a[k].scenario.to_toml() == b[k].scenario.to_toml());
+  }
+}
+
+TEST_CASE("--quick keeps the bed depth: the box shrinks with the square root of the count") {
+  Study s = Study::paper_grid();
+  s.make_quick();
+  const auto runs = s.runs();
+  const auto& sc = runs.front().scenario;
+  CHECK(sc.particles.count == 200);
+  CHECK(sc.box.x == doctest::Approx(6e-3 * std::sqrt(200.0 / 4500.0)));
+  CHECK(sc.material.young_modulus == doctest::Approx(dempack::Scenario::paper().material.young_modulus / 400));
+  CHECK(sc.wall_material.young_modulus == sc.material.young_modulus);
+  CHECK(s.physics_note.find("not the paper's physics") != std::string::npos);
+}
+
+TEST_CASE("bad study files are refused, naming the key") {
+  const std::string axis = "[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [75e-6]\n";
+  CHECK(error_of("nmae = \"x\"\n" + axis).find("nmae") != std::string::npos);
+  CHECK(error_of("name = \"x\"\n").find("axis") != std::string::npos);
+  CHECK(error_of("[[axis]]\nname = \"r\"\nkey = \"particles.mean_radus\"\nvalues = [1.0]\n").find("particles.mean_radus") !=
+        std::string::npos);
+  CHECK(error_of("[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [-1.0]\n").find("particles.mean_radius") !=
+        std::string::npos);
+  CHECK(error_of(axis + "labels = [\"a\", \"b\"]\n").find("labels") != std::string::npos);
+  CHECK(error_of("[[axis]]\nname = \"c\"\n[[axis.condition]]\nlabel = \"x\"\nset = [\"model.cohesion=none\"]\nwhen = { \"modle=hooke\" = [] }\n")
+            .find("modle=hooke") != std::string::npos);
+  CHECK(error_of("[[axis]]\nname = \"c\"\n[[axis.condition]]\nlabel = \"x y\"\n").find("x y") != std::string::npos);
+  CHECK(error_of(axis + axis).find("names two axes") != std::string::npos);
+  CHECK(error_of("replicates = 0\n" + axis).find("replicates") != std::string::npos);
+  CHECK(error_of("name = \"x\"\n[[axis\n").find("malformed TOML") != std::string::npos);
+}
+
+TEST_CASE("json::parse reads what the writer writes") {
+  namespace json = dempack::json;
+  json::Value v{json::Object{}};
+  v.set("a", 1.0 / 3.0);
+  v.set("n", 42);
+  v.set("s", "quote \" and \\ and \n");
+  v.set("nan", std::nan(""));
+  v.set("list", json::Array{1.5, "x", true, nullptr});
+  v.set("obj", json::Object{{"k", -2e-300}});
+  const json::Value back = json::parse(v.dump());
+  CHECK(back.dump() == v.dump());
+  CHECK(back.find("a")->number() == 1.0 / 3.0);
+  CHECK(back.find("s")->string() == "quote \" and \\ and \n");
+  CHECK(std::isnan(back.find("nan")->number()));
+  CHECK(back.find_path({"obj", "k"})->number() == -2e-300);
+  CHECK(back.find("missing") == nullptr);
+  CHECK_THROWS_WITH_AS(json::parse("{\"a\": }"), doctest::Contains("byte 6"), std::runtime_error);
+  CHECK_THROWS_AS(json::parse("[1, 2"), std::runtime_error);
+  CHECK_THROWS_AS(json::parse("{} x"), std::runtime_error);
+}
