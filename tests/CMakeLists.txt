@@ -26,7 +26,10 @@ foreach(family IN LISTS DEMPACK_TEST_FAMILIES)
   if(TARGET dempack_cli)
     add_dependencies(${target} dempack_cli)   # CLI tests call the program
   endif()
-  doctest_discover_tests(${target} WORKING_DIRECTORY ${DEMPACK_TEST_WORKDIR} TEST_PREFIX "${family}: ")
+  # A case that cannot run here (e.g. tests/liggghts/ without liggghts) prints DEMPACK_TEST_SKIPPED:
+  # ctest reports it as skipped, not passed.
+  doctest_discover_tests(${target} WORKING_DIRECTORY ${DEMPACK_TEST_WORKDIR} TEST_PREFIX "${family}: "
+                         PROPERTIES SKIP_REGULAR_EXPRESSION "DEMPACK_TEST_SKIPPED")
 endforeach()
 
 # Every public header compiles on its own: one generated translation unit per header, compiled

@@ -6,6 +6,11 @@
 //   dempack bench [--state dense|dilute|FILE] [--box xlo xhi ylo yhi zlo zhi] [--model hertz|hooke]
 //                 [--cohesion none|sjkr|vdw|sjkr+vdw] [--threads N] [--steps N] [--dt S] [--skin M]
 //   dempack bench --make-dense-bed FILE [--seed N]
+//   dempack bench ... [--velocities FILE] [--set material.KEY=V | model.KEY=V]... [--dump FILE [--dump-every N]]
+//   dempack bench --write-start FILE [--set section.key=V]...
+// The last forms exist for cross-validation against LIGGGHTS (bench/scripts/compare_liggghts.sh):
+// the same initial state (positions, radii, velocities, spins) in both codes, the full state
+// written as a LIGGGHTS `dump custom` so that one reader compares both.
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -21,6 +26,7 @@
 
 #include <dempack/contact/dispatch.hpp>
 #include <dempack/io/json.hpp>
+#include <dempack/io/scenario.hpp>
 #include <dempack/solver/simulation.hpp>
 #include <dempack/version.hpp>
 
@@ -51,7 +57,21 @@ void bench_help() {
                "  --seed N                    seed of the dilute placement (default 1)\n"
                "  --make-dense-bed FILE       settle the dilute paper case (softened stiffness, larger dt,\n"
                "                              then stiffened to Table 1 iron) and write it to FILE;\n"
-               "                              --model hooke settles it under Hooke instead of Hertz\n";
+               "                              --model hooke settles it under Hooke instead of Hertz\n"
+               "  --velocities FILE           initial velocities and spins of a FILE bed: `id vx vy vz wx wy wz`\n"
+               "                              per line (m/s, rad/s; ids as in the bed; '#' comments); spheres\n"
+               "                              not listed start at rest\n"
+               "  --set material.KEY=V        change the Table 1 material (keys of `dempack pack`'s [material]),\n"
+               "  --set model.KEY=V           or a contact option (limit_force, tangential_damping,\n"
+               "                              keep_history_until_rebuild, sjkr2_area, vdw_cutoff_factor);\n"
+               "                              repeatable. The law itself is --model / --cohesion.\n"
+               "  --dump FILE                 write the final state as a LIGGGHTS `dump custom` (id x y z vx vy\n"
+               "                              vz fx fy fz omegax omegay omegaz radius mass, %.17g, by id; fx\n"
+               "                              includes gravity, as LIGGGHTS' does)\n"
+               "  --dump-every N              also every N steps from step 0; a `*` in FILE becomes the step\n"
+               "                              (dump writing is not timed)\n"
+               "  --write-start FILE          write the initial state of `dempack pack`'s default scenario\n"
+               "                              (with the --set overrides, e.g. particles.seed) as a bed and exit\n";
 }
 
 std::string hex(std::uint64_t v) {
@@ -71,13 +91,57 @@ std::string cpu_model() {
   return "unknown";
 }
 
+/// Where and how often the state is dumped (empty pattern: never).
+struct DumpSpec {
+  std::string pattern;
+  long every = 0;   ///< 0: the final state only
+};
+
+/// Writes the state as one LIGGGHTS `dump custom` snapshot, particles by increasing id, every value
+/// with 17 significant digits so that it reads back exactly.
+template <class Sim>
+void write_dump(const std::string& pattern, const Sim& sim) {
+  std::string file = pattern;
+  if (const auto star = file.find('*'); star != std::string::npos)
+    file.replace(star, 1, std::to_string(sim.step_count()));
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  if (!f) throw InputError("--dump", file, "cannot be written");
+  const auto& p = sim.particles();
+  const Box& b = sim.box();
+  std::vector<std::size_t> by_id(p.size());
+  for (std::size_t q = 0; q < p.size(); ++q) by_id[q] = q;
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t c) { return p.id[a] < p.id[c]; });
+  std::fprintf(f, "ITEM: TIMESTEP\n%llu\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS ff ff ff\n",
+               static_cast<unsigned long long>(sim.step_count()), p.size());
+  for (int a = 0; a < 3; ++a) std::fprintf(f, "%.17g %.17g\n", b.lo[a], b.hi[a]);
+  std::fprintf(f, "ITEM: ATOMS id x y z vx vy vz fx fy fz omegax omegay omegaz radius mass\n");
+  for (std::size_t q : by_id) {
+    const Vec3 &x = p.position[q], &v = p.velocity[q], &F = p.force[q], &w = p.omega[q];
+    std::fprintf(f, "%u %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", p.id[q],
+                 x.x(), x.y(), x.z(), v.x(), v.y(), v.z(), F.x(), F.y(), F.z(), w.x(), w.y(), w.z(), p.radius[q],
+                 p.mass[q]);
+  }
+  const bool ok = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("--dump: writing " + file + " failed");
+}
+
 template <class Model>
-json::Value time_solver(const bench::Bed& bed, const Material& m, const SimulationConfig& config, long steps) {
+json::Value time_solver(const bench::Bed& bed, const Material& m, const SimulationConfig& config, long steps,
+                        const DumpSpec& dump = {}) {
   Simulation<Model> sim({m}, 0, bed.particles, bed.box, config);
   sim.reset_timings();
-  const auto start = std::chrono::steady_clock::now();
-  sim.run(static_cast<std::uint64_t>(steps));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double seconds = 0;
+  // In chunks between dumps: Simulation::run(a) then run(b) is bitwise run(a + b).
+  const long chunk = dump.every > 0 ? dump.every : steps;
+  if (dump.every > 0) write_dump(dump.pattern, sim);
+  for (long done = 0; done < steps;) {
+    const long n = std::min(chunk, steps - done);
+    const auto start = std::chrono::steady_clock::now();
+    sim.run(static_cast<std::uint64_t>(n));
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    done += n;
+    if (dump.every > 0 || (!dump.pattern.empty() && done == steps)) write_dump(dump.pattern, sim);
+  }
   const auto& d = sim.diagnostics();
   const double n = static_cast<double>(sim.particles().size());
   json::Value out{json::Object{}};
@@ -112,7 +176,7 @@ json::Value time_solver(const bench::Bed& bed, const Material& m, const Simulati
 
 int run_bench(const std::vector<std::string>& argv) {
   const Args a(argv, {"--state", "--model", "--cohesion", "--threads", "--steps", "--dt", "--skin", "--seed",
-                      "--make-dense-bed"},
+                      "--make-dense-bed", "--velocities", "--set", "--dump", "--dump-every", "--write-start"},
                {"--help"}, {{"--box", 6}});
   if (a.has("--help")) {
     bench_help();
@@ -130,10 +194,47 @@ int run_bench(const std::vector<std::string>& argv) {
   const int threads_used = 1;
 #endif
 
+  // --set: onto `dempack pack`'s default scenario, whose material is Table 1 iron (the bench's).
+  Scenario scenario = Scenario::reduced_default();
+  bool model_options_set = false;
+  for (const std::string& assignment : a.all("--set")) {
+    const bool material = assignment.rfind("material.", 0) == 0;
+    const bool option = assignment.rfind("model.", 0) == 0 && assignment.rfind("model.normal", 0) != 0 &&
+                        assignment.rfind("model.cohesion", 0) != 0;
+    if (!a.has("--write-start") && !material && !option)
+      throw InputError("--set", assignment, "a timed run takes material.* and model.* options only (the law: --model, --cohesion)");
+    scenario.apply_override(assignment);
+    model_options_set = model_options_set || option;
+  }
+
+  if (a.has("--write-start")) {
+    const std::string file = a.text("--write-start", "");
+    if (file.empty()) throw InputError("--write-start", file, "needs a file name");
+    for (const char* f : {"--state", "--steps", "--dt", "--skin", "--box", "--seed", "--velocities", "--dump",
+                          "--make-dense-bed"})
+      if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --write-start (use --set particles.seed=N)");
+    scenario.validate();
+    const Insertion start = initial_state(scenario);
+    bench::write_bed(file, bench::Bed{start.particles, start.box},
+                     "initial state of `dempack pack`'s default scenario (" + std::to_string(start.particles.size()) +
+                         " spheres, seed " + std::to_string(scenario.particles.seed) + ", porosity " +
+                         std::to_string(start.porosity) + "), by `dempack bench --write-start`, dempack " +
+                         std::string(version_string));
+    json::Value out{json::Object{}};
+    out.set("start", file);
+    out.set("particles", start.particles.size());
+    out.set("seed", scenario.particles.seed);
+    out.set("porosity", start.porosity);
+    out.write(std::cout);
+    std::cout << "\n";
+    return 0;
+  }
+
   if (a.has("--make-dense-bed")) {
     const std::string file = a.text("--make-dense-bed", "");
     if (file.empty()) throw InputError("--make-dense-bed", file, "needs a file name");
-    for (const char* f : {"--state", "--cohesion", "--steps", "--dt", "--skin", "--box"})
+    for (const char* f : {"--state", "--cohesion", "--steps", "--dt", "--skin", "--box", "--velocities", "--set",
+                          "--dump", "--dump-every"})
       if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --make-dense-bed");
     const std::string law = a.text("--model", "hertz");
     if (law != "hertz" && law != "hooke") throw InputError("--model", law, "unknown name (hertz or hooke)");
@@ -163,6 +264,7 @@ int run_bench(const std::vector<std::string>& argv) {
   SimulationConfig config;
   config.dt = a.number("--dt", 1e-8);
   if (!(config.dt > 0)) throw InputError("--dt", a.text("--dt", ""), "must be > 0");
+  if (model_options_set) config.options = scenario.model.contact_options();
   config.skin = a.number("--skin", 0.0);
   if (config.skin < 0) throw InputError("--skin", a.text("--skin", ""), "must be >= 0 (0 = automatic)");
   std::optional<Box> box;
@@ -180,7 +282,18 @@ int run_bench(const std::vector<std::string>& argv) {
     throw InputError(e.field() == "model" ? "--model" : "--cohesion", e.value(), "unknown name");
   }
 
-  const Material iron = Material::table1_iron();
+  const Material iron = scenario.material;   // Table 1 iron unless --set material.* changed it
+  iron.validate("--set material");
+  DumpSpec dump;
+  dump.pattern = a.text("--dump", "");
+  dump.every = a.integer("--dump-every", 0);
+  if (a.has("--dump") && dump.pattern.empty()) throw InputError("--dump", "", "needs a file name");
+  if (dump.every < 0) throw InputError("--dump-every", a.text("--dump-every", ""), "must be >= 0");
+  if (dump.every > 0 && dump.pattern.find('*') == std::string::npos)
+    throw InputError("--dump", dump.pattern, "needs a `*` (the step) with --dump-every");
+  if (a.has("--dump-every") && dump.pattern.empty()) throw InputError("--dump-every", a.text("--dump-every", ""), "needs --dump");
+  if (a.has("--velocities") && (state == "dense" || state == "dilute"))
+    throw InputError("--velocities", a.text("--velocities", ""), "only used with --state FILE");
   bench::Bed bed;
   std::string state_file;
   if (state == "dilute") {
@@ -198,12 +311,13 @@ int run_bench(const std::vector<std::string>& argv) {
   } else {
     state_file = state;
     bed = bench::read_bed(state, iron, box);
+    if (a.has("--velocities")) bench::read_velocities(a.text("--velocities", ""), bed);
   }
 
   json::Value out = std::visit(
       [&](auto tag) {
         using M = typename decltype(tag)::type;
-        return time_solver<M>(bed, iron, config, steps);
+        return time_solver<M>(bed, iron, config, steps, dump);
       },
       chosen);
   out.set("state", state);

@@ -101,6 +101,40 @@ inline Bed read_bed(const std::filesystem::path& file, const Material& m, std::o
   return bed;
 }
 
+/// Reads initial velocities and spins into a bed: one line `id vx vy vz wx wy wz` (m/s, rad/s) per
+/// sphere, ids as in the bed file, '#' comments. A sphere not listed stays at rest; an unknown or
+/// repeated id, a short line or a token that is not a finite number is refused (InputError).
+inline void read_velocities(const std::filesystem::path& file, Bed& bed) {
+  std::ifstream in(file);
+  if (!in) throw InputError("--velocities", file.string(), "cannot be read");
+  std::map<std::uint32_t, std::size_t> index;
+  for (std::size_t q = 0; q < bed.particles.size(); ++q) index[bed.particles.id[q]] = q;
+  std::vector<bool> seen(bed.particles.size(), false);
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream is(line);
+    std::vector<std::string> t;
+    for (std::string w; is >> w;) t.push_back(w);
+    if (t.empty()) continue;
+    const std::string where = file.string() + " line " + std::to_string(n);
+    if (t.size() != 7) throw InputError(where, line, "expected `id vx vy vz wx wy wz`");
+    char* end = nullptr;
+    const unsigned long long id = std::strtoull(t[0].c_str(), &end, 10);
+    const auto it = *end == '\0' ? index.find(static_cast<std::uint32_t>(id)) : index.end();
+    if (it == index.end()) throw InputError(where + " id", t[0], "is not an id of the bed");
+    if (seen[it->second]) throw InputError(where + " id", t[0], "appears twice");
+    seen[it->second] = true;
+    double v[6];
+    for (int k = 0; k < 6; ++k) {
+      v[k] = std::strtod(t[static_cast<std::size_t>(k) + 1].c_str(), &end);
+      if (*end != '\0' || !std::isfinite(v[k])) throw InputError(where, t[static_cast<std::size_t>(k) + 1], "not a finite number");
+    }
+    bed.particles.velocity[it->second] = Vec3(v[0], v[1], v[2]);
+    bed.particles.omega[it->second] = Vec3(v[3], v[4], v[5]);
+  }
+}
+
 /// Writes a bed as text: a comment header, the box line, then `id x y z r` with 17 digits.
 inline void write_bed(const std::filesystem::path& file, const Bed& bed, const std::string& comment) {
   std::ofstream os(file);
