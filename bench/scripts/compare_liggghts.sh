@@ -9,7 +9,10 @@
 #    dt = 1e-8 s by both codes: Hertz and Hooke, each without and with sJKR (k = K_TRAJ J/m^3, large
 #    enough to matter in a collision). dempack runs with model.keep_history_until_rebuild = true
 #    (LIGGGHTS 3.8's history semantics) and the same skin (rebuild at half the skin, every step
-#    checked). Table: the largest |dx| / R and |d omega| after 1000, 10000, 100000 steps.
+#    checked). Table: the largest |dx| / R and |d omega| after 1000, 10000, 100000 steps; and, for
+#    scale, the same between dempack and dempack started with every coordinate moved by one ulp
+#    (the round-off twin): contact chaos amplifies any round-off difference at that rate, while a
+#    contact-law difference would make dempack-LIGGGHTS jump far above the twin.
 #    With --tolerance T, the exit status is 1 unless every case's |dx| / R after 1000 steps is
 #    below T (the ctest uses 1e-9).
 # 2. Packing statistics: `dempack pack`'s default scenario (1000 x 75 um, seeds 1 2 3), Hertz +
@@ -79,7 +82,7 @@ run_dempack() {   # dir bed velocities model cohesion k Y dt steps every skin
 
 lver="$(dpkg-query -W -f '${Version}' liggghts 2>/dev/null || echo unknown)"
 dver="$("$dempack" bench --help >/dev/null 2>&1; "$dempack" --version 2>/dev/null || echo unknown)"
-header="date $(date -u +%Y-%m-%dT%H:%MZ); machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; LIGGGHTS (Debian liggghts) $lver; dempack $dver"
+header="date $(date -u +%Y-%m-%dT%H:%MZ); machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(grep -c ^processor /proc/cpuinfo) cores; LIGGGHTS (Debian liggghts) $lver; dempack $dver"
 echo "$header"
 fail=0
 
@@ -96,7 +99,7 @@ if [ "$do_trajectory" = 1 ]; then
   {
     echo "Trajectories: 294 spheres, dt = 1e-8 s, Table 1 iron, sJKR k = $K_TRAJ J/m^3, skin $SKIN_TRAJ m; largest |x_dempack - x_LIGGGHTS| / R and |omega_dempack - omega_LIGGGHTS| (rad/s) over all spheres"
     echo
-    printf '| case | step | max dx/R | max d omega (rad/s) | max omega (rad/s) | rebuilds LIGGGHTS / dempack |\n| --- | --- | --- | --- | --- | --- |\n'
+    printf '| case | step | max dx/R | max d omega (rad/s) | max omega (rad/s) | rebuilds LIGGGHTS / dempack | twin: max dx/R | twin: max d omega (rad/s) |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n'
   } > "$out/trajectory.md"
   for case in "hertz none" "hertz sjkr" "hooke none" "hooke sjkr"; do
     set -- $case
@@ -109,15 +112,23 @@ if [ "$do_trajectory" = 1 ]; then
     # shellcheck disable=SC2086
     lb=$(run_liggghts "$c" ../start.data "$1" "$sjkr" "$k" 2.0e11 1e-8 "$steps" "$every" "$SKIN_TRAJ" $box)
     db=$(run_dempack "$c" "$t/start.txt" "$t/velocities.txt" "$1" "$2" "$k" 2e11 1e-8 "$steps" "$every" "$SKIN_TRAJ")
+    mkdir -p "$c/twin"
+    run_dempack "$c/twin" "$t/start_ulp.txt" "$t/velocities.txt" "$1" "$2" "$k" 2e11 1e-8 "$steps" "$every" "$SKIN_TRAJ" >/dev/null
     for m in $marks; do
       j=$(/usr/bin/python3 "$py" diff "$c/dempack.$m.dump" "$c/liggghts.$m.dump")
       row=$(/usr/bin/python3 -c 'import json, sys; d = json.loads(sys.argv[1]); print("%.3g | %.3g | %.3g" % (d["max_dx_over_r"], d["max_domega"], d["max_omega"]))' "$j")
-      echo "| $1 + $2 | $m | $row | $lb / $db |" >> "$out/trajectory.md"
+      j=$(/usr/bin/python3 "$py" diff "$c/dempack.$m.dump" "$c/twin/dempack.$m.dump" --same-ids)
+      twin=$(/usr/bin/python3 -c 'import json, sys; d = json.loads(sys.argv[1]); print("%.3g | %.3g" % (d["max_dx_over_r"], d["max_domega"]))' "$j")
+      echo "| $1 + $2 | $m | $row | $lb / $db | $twin |" >> "$out/trajectory.md"
     done
     for f in "$c"/dempack.*.dump; do
       m=${f##*/dempack.}; m=${m%.dump}
       printf '%s %s\n' "$m" "$(/usr/bin/python3 "$py" diff "$f" "$c/liggghts.$m.dump")"
     done | sort -n > "$c/growth.txt"
+    for f in "$c"/dempack.*.dump; do
+      m=${f##*/dempack.}; m=${m%.dump}
+      printf '%s %s\n' "$m" "$(/usr/bin/python3 "$py" diff "$f" "$c/twin/dempack.$m.dump" --same-ids)"
+    done | sort -n > "$c/growth_twin.txt"
     if [ -n "$tolerance" ]; then
       first=$(echo $marks | awk '{print $1}')
       ok=$(/usr/bin/python3 -c 'import json, sys; print(int(json.loads(sys.argv[1])["max_dx_over_r"] < float(sys.argv[2])))' \

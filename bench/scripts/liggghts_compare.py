@@ -3,10 +3,13 @@
 
   liggghts_compare.py start DIR [--seed N]
       writes DIR/start.txt (bed: `id x y z r`, `# box ...`) and DIR/velocities.txt
-      (`id vx vy vz wx wy wz`): the trajectory test's initial state (see make_start).
-  liggghts_compare.py diff DEMPACK_DUMP LIGGGHTS_DUMP
+      (`id vx vy vz wx wy wz`): the trajectory test's initial state (see make_start); and
+      DIR/start_ulp.txt, the same bed with every coordinate moved by one unit in the last place
+      (the round-off twin: how fast the dynamics itself amplifies a round-off difference).
+  liggghts_compare.py diff DEMPACK_DUMP LIGGGHTS_DUMP [--same-ids]
       prints one JSON object: the largest |x_d - x_l| / R and |omega_d - omega_l| over the
-      particles (dempack's ids are LIGGGHTS' minus 1, bed_to_liggghts.py), and the largest |omega|.
+      particles (dempack's ids are LIGGGHTS' minus 1, bed_to_liggghts.py, unless --same-ids: two
+      dempack dumps), and the largest |omega|.
   liggghts_compare.py ci A1 A2 ... -- B1 B2 ...
       prints the mean and 95% half-width (Student t) of A, of B and of the paired difference B - A.
 
@@ -54,6 +57,12 @@ def write_start(directory, seed):
         f.write("# id x y z r (m)\n# box %.17g %.17g %.17g %.17g %.17g %.17g\n" % box)
         for (i, x, r, _, _) in rows:
             f.write("%d %.17g %.17g %.17g %.17g\n" % (i, x[0], x[1], x[2], r))
+    with open(directory + "/start_ulp.txt", "w") as f:
+        f.write("# the start of start.txt with every coordinate one ulp larger (liggghts_compare.py)\n")
+        f.write("# id x y z r (m)\n# box %.17g %.17g %.17g %.17g %.17g %.17g\n" % box)
+        for (i, x, r, _, _) in rows:
+            y = [math.nextafter(c, math.inf) for c in x]
+            f.write("%d %.17g %.17g %.17g %.17g\n" % (i, y[0], y[1], y[2], r))
     with open(directory + "/velocities.txt", "w") as f:
         f.write("# id vx vy vz (m/s) wx wy wz (rad/s)\n")
         for (i, _, _, v, w) in rows:
@@ -77,9 +86,9 @@ def read_dump(path, id_offset):
     return atoms
 
 
-def diff(dempack_dump, liggghts_dump):
+def diff(dempack_dump, liggghts_dump, same_ids=False):
     d = read_dump(dempack_dump, 0)
-    lg = read_dump(liggghts_dump, -1)
+    lg = read_dump(liggghts_dump, 0 if same_ids else -1)
     if sorted(d) != sorted(lg):
         raise SystemExit("the dumps hold different particles (%d and %d)" % (len(d), len(lg)))
     dx_r = dw = w_max = 0.0
@@ -115,8 +124,8 @@ def main(argv):
     if len(argv) >= 3 and argv[1] == "start":
         seed = int(argv[argv.index("--seed") + 1]) if "--seed" in argv else 1
         write_start(argv[2], seed)
-    elif len(argv) == 4 and argv[1] == "diff":
-        diff(argv[2], argv[3])
+    elif len(argv) in (4, 5) and argv[1] == "diff":
+        diff(argv[2], argv[3], "--same-ids" in argv[4:])
     elif len(argv) >= 3 and argv[1] == "ci":
         ci(argv[2:])
     else:
