@@ -158,32 +158,7 @@ if [ "$do_packing" = 1 ]; then
           --gravity 0 0 -9.81 --no-particles --out "$d/$code/analysis" > /dev/null 2> "$d/$code/analysis.txt"
     done
   done
-  /usr/bin/python3 - "$p" "$seeds" "$root/bench/scripts" > "$out/packing.md" <<'EOF'
-import json, sys
-p, seeds = sys.argv[1], sys.argv[2].split()
-sys.path.insert(0, sys.argv[3])
-from liggghts_compare import mean_ci
-def get(code, s, path):
-    v = json.load(open("%s/seed%s/%s/analysis/summary.json" % (p, s, code)))
-    v = v.get("analysis", v)
-    for k in path:
-        v = v[k]
-    return float(v)
-quantities = [("bed porosity", ("porosity", "bed", "porosity"), "%.4f"),
-              ("bulk porosity", ("porosity", "bulk", "porosity"), "%.4f"),
-              ("coordination number (pairs, d < 1.01 (r_i + r_j))", ("coordination", "mean"), "%.3f"),
-              ("RDF first peak r/d", ("rdf", "first_peak_r_over_d"), "%.3f"),
-              ("mean net contact force per particle (N)", ("forces", "net_per_particle", "mean_N"), "%.4g")]
-print("| quantity | LIGGGHTS 3.8 (95% CI) | dempack (95% CI) | dempack - LIGGGHTS, paired (95% CI) | per seed L / d |")
-print("| --- | --- | --- | --- | --- |")
-for name, path, fmt in quantities:
-    a = [get("liggghts", s, path) for s in seeds]
-    b = [get("dempack", s, path) for s in seeds]
-    f = lambda m: (fmt + " +- " + fmt) % m
-    per = ", ".join((fmt + " / " + fmt) % (x, y) for x, y in zip(a, b))
-    paired = mean_ci([y - x for x, y in zip(a, b)])
-    print("| %s | %s | %s | %s | %s |" % (name, f(mean_ci(a)), f(mean_ci(b)), f(paired), per))
-EOF
+  /usr/bin/python3 "$py" packing-table "$p" "$seeds" > "$out/packing.md"
   cat "$out/packing.md"
 fi
 echo "results in $out"

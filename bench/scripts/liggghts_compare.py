@@ -10,6 +10,9 @@
       prints one JSON object: the largest |x_d - x_l| / R and |omega_d - omega_l| over the
       particles (dempack's ids are LIGGGHTS' minus 1, bed_to_liggghts.py, unless --same-ids: two
       dempack dumps), and the largest |omega|.
+  liggghts_compare.py packing-table DIR "1 2 3"
+      prints the packing table (Markdown) of compare_liggghts.sh's DIR/seed<S>/{dempack,liggghts}/
+      (their `dempack analyze` summaries and final dumps).
   liggghts_compare.py ci A1 A2 ... -- B1 B2 ...
       prints the mean and 95% half-width (Student t) of A, of B and of the paired difference B - A.
 
@@ -120,12 +123,50 @@ def ci(argv):
     print(json.dumps(out))
 
 
+def packing_table(p, seeds):
+    def analysis(code, s):
+        v = json.load(open("%s/seed%s/%s/analysis/summary.json" % (p, s, code)))
+        return v.get("analysis", v)
+
+    def get(code, s, path):
+        v = analysis(code, s)
+        for k in path:
+            v = v[k]
+        return float(v)
+
+    def mean_speed(code, s):
+        # The final dump is the one with the largest step.
+        import glob
+        dumps = glob.glob("%s/seed%s/%s/%s.*.dump" % (p, s, code, code))
+        last = max(dumps, key=lambda f: int(f.rsplit(".", 2)[-2]))
+        atoms = read_dump(last, 0).values()
+        return sum(math.sqrt(a["vx"] ** 2 + a["vy"] ** 2 + a["vz"] ** 2) for a in atoms) / len(atoms)
+
+    rows = [("bed porosity", lambda c, s: get(c, s, ("porosity", "bed", "porosity")), "%.4f"),
+            ("bulk porosity", lambda c, s: get(c, s, ("porosity", "bulk", "porosity")), "%.4f"),
+            ("coordination number (pairs, d < 1.01 (r_i + r_j))", lambda c, s: get(c, s, ("coordination", "mean")), "%.3f"),
+            ("RDF first peak r/d (bin 0.02 d)", lambda c, s: get(c, s, ("rdf", "first_peak_r_over_d")), "%.3f"),
+            ("mean net contact force per particle (N)", lambda c, s: get(c, s, ("forces", "net_per_particle", "mean_N")), "%.4g"),
+            ("mean speed at the stop (m/s)", mean_speed, "%.3g")]
+    print("| quantity | LIGGGHTS 3.8 (95% CI) | dempack (95% CI) | dempack - LIGGGHTS, paired (95% CI) | per seed L / d |")
+    print("| --- | --- | --- | --- | --- |")
+    for name, value, fmt in rows:
+        a = [value("liggghts", s) for s in seeds]
+        b = [value("dempack", s) for s in seeds]
+        f = lambda m: (fmt + " ± " + fmt) % m
+        per = ", ".join((fmt + " / " + fmt) % (x, y) for x, y in zip(a, b))
+        paired = mean_ci([y - x for x, y in zip(a, b)])
+        print("| %s | %s | %s | %s | %s |" % (name, f(mean_ci(a)), f(mean_ci(b)), f(paired), per))
+
+
 def main(argv):
     if len(argv) >= 3 and argv[1] == "start":
         seed = int(argv[argv.index("--seed") + 1]) if "--seed" in argv else 1
         write_start(argv[2], seed)
     elif len(argv) in (4, 5) and argv[1] == "diff":
         diff(argv[2], argv[3], "--same-ids" in argv[4:])
+    elif len(argv) == 4 and argv[1] == "packing-table":
+        packing_table(argv[2], argv[3].split())
     elif len(argv) >= 3 and argv[1] == "ci":
         ci(argv[2:])
     else:
