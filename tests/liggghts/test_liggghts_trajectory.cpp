@@ -1,7 +1,7 @@
 // Cross-validation against LIGGGHTS 3.8 (Debian's `liggghts`): 1000 steps of the four trajectory
 // cases of bench/scripts/compare_liggghts.sh (294 spheres in a box of six walls, random velocities
 // and spins; Hertz and Hooke, each with and without sJKR) must give the same positions as
-// LIGGGHTS to 1e-9 R. Round-off alone stays near 1e-13 R at 1000 steps; a contact-law difference
+// LIGGGHTS to 1e-9 R. Round-off alone stays below 1e-14 R at 1000 steps (docs/VALIDATION.md); a law difference
 // (a wrong constant, sign or arm) moves the first colliding pairs by far more than 1e-9 R.
 //
 // Where liggghts is not installed the case prints DEMPACK_TEST_SKIPPED, which ctest reports as
