@@ -261,6 +261,7 @@ class Runner {
     std::size_t next = 0;
     auto last_line = Clock::now();
     while (next < todo_.size() || !running_.empty()) {
+      const bool ended = reap();
       while (g_study_signal == 0 && running_.size() < jobs_ && next < todo_.size()) {
         const StudyRun* r = todo_[next++];
         running_.push_back({r, launch(*r, dir_, threads_), Clock::now()});
@@ -268,7 +269,7 @@ class Runner {
       if (g_study_signal != 0 && !forwarded_) forward_signal();
       if (g_study_signal != 0) next = todo_.size();
       // A line when a run ends, and every 10 s: enough to follow, not one per launch.
-      if (reap() || Clock::now() - last_line >= std::chrono::seconds(10)) {
+      if (ended || Clock::now() - last_line >= std::chrono::seconds(10)) {
         progress(todo_.size() - next);
         last_line = Clock::now();
       }

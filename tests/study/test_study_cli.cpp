@@ -104,7 +104,7 @@ bool is_png(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("study --print lists the paper's 60 runs; --only and --shard select disjoint shares") {
+TEST_CASE("study --print lists the paper's 60 runs, and --only and --shard select disjoint shares") {
   const auto all = run_dempack("study", {"--print"});
   REQUIRE(all.status == 0);
   const auto rows = lines(all.out);

@@ -457,11 +457,13 @@ inline std::vector<std::string> scenario_sections() {
 
 }  // namespace detail
 
-inline Scenario Scenario::parse_toml(std::string_view text, std::string_view source, const Scenario& base) {
-  toml::table table;
+namespace detail {
+
+/// Parses TOML text; malformed text throws InputError naming the source, line and column.
+inline toml::table parse_toml_table(std::string_view text, std::string_view source) {
 #if TOML_EXCEPTIONS
   try {
-    table = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     throw InputError(std::string(source), "line " + std::to_string(b.line) + ", column " + std::to_string(b.column),
@@ -474,8 +476,14 @@ inline Scenario Scenario::parse_toml(std::string_view text, std::string_view sou
     throw InputError(std::string(source), "line " + std::to_string(b.line) + ", column " + std::to_string(b.column),
                      "malformed TOML: " + std::string(parsed.error().description()));
   }
-  table = std::move(parsed).table();
+  return std::move(parsed).table();
 #endif
+}
+
+}  // namespace detail
+
+inline Scenario Scenario::parse_toml(std::string_view text, std::string_view source, const Scenario& base) {
+  const toml::table table = detail::parse_toml_table(text, source);
 
   Scenario s = base;
   const auto sections = detail::scenario_sections();

@@ -306,24 +306,7 @@ inline Study Study::paper_grid() {
 }
 
 inline Study Study::parse_toml(std::string_view text, std::string_view source, const std::filesystem::path& dir) {
-  toml::table table;
-#if TOML_EXCEPTIONS
-  try {
-    table = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(std::string(source), "line " + std::to_string(b.line) + ", column " + std::to_string(b.column),
-                     "malformed TOML: " + std::string(e.description()));
-  }
-#else
-  toml::parse_result parsed = toml::parse(text, source);
-  if (!parsed) {
-    const auto& b = parsed.error().source().begin;
-    throw InputError(std::string(source), "line " + std::to_string(b.line) + ", column " + std::to_string(b.column),
-                     "malformed TOML: " + std::string(parsed.error().description()));
-  }
-  table = std::move(parsed).table();
-#endif
+  const toml::table table = detail::parse_toml_table(text, source);
   detail::study_known_keys(table, "", {"name", "base", "set", "replicates", "physics_note", "axis"});
   Study s;
   s.axes.clear();
