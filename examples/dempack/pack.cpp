@@ -132,7 +132,7 @@ bool finished_run(const fs::path& dir) {
 bool written_by_pack(const std::string& name) {
   static const std::set<std::string> fixed = {
       "summary.json", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin", "checkpoint.bin.tmp",
-      "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
+      "structure.csv", "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
       "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures"};
   if (fixed.count(name)) return true;
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
@@ -211,8 +211,14 @@ void contact_fields(const Sim& sim, std::vector<Vec3>& net, std::vector<std::int
   });
 }
 
-/// Keeps the rows of thermo.csv up to `step` (a resumed run writes the later ones again).
-void truncate_thermo(const fs::path& file, std::uint64_t step) {
+/// structure.csv: the packing's structure and distance from equilibrium along the run.
+constexpr const char* structure_header =
+    "step,time_s,mean_speed_m_s,kinetic_energy_J,kinetic_energy_ratio,unbalanced_force_ratio,porosity,porosity_bulk,"
+    "coordination_number,rdf_first_peak_r_over_d";
+
+/// Keeps the rows of a step-keyed CSV (thermo.csv, structure.csv) up to `step` (a resumed run
+/// writes the later ones again).
+void truncate_rows(const fs::path& file, std::uint64_t step) {
   std::ifstream in(file);
   if (!in) return;
   std::string line, kept;
@@ -240,7 +246,8 @@ class PackRun {
         sizes_(sizes),
         box_height_(start.box.extent().z()),
         sim_({s_.material, s_.wall_material}, 1, std::move(start.particles), start.box, config(s_, sizes)),
-        rule_{s_.run.stop_mean_speed, s_.stop_min_time(box_height_), s_.run.max_time},
+        rule_{s_.run.stop_mean_speed, s_.stop_min_time(box_height_), s_.run.max_time, s_.run.stop_unbalanced_force,
+              s_.run.stop_kinetic_energy_ratio, s_.run.stop_consecutive_checks},
         estimator_(rule_.mean_speed, rule_.min_time, rule_.max_time),
         pvd_(dir_ / "particles.pvd") {}
 
@@ -269,7 +276,9 @@ class PackRun {
     for (const auto& f : old) fs::remove_all(f);
     std::ofstream(dir_ / "scenario.toml") << s_.to_toml();
     std::ofstream(dir_ / "thermo.csv") << thermo_header << "\n";
+    if (s_.output.structure_every_steps) std::ofstream(dir_ / "structure.csv") << structure_header << "\n";
     progress(motion_stats(sim_.particles()));
+    if (s_.output.structure_every_steps) structure_row(motion_stats(sim_.particles()));
     snapshot();
     write_checkpoint_now();
   }
@@ -282,8 +291,10 @@ class PackRun {
       throw CheckpointError("checkpoint header says step " + std::to_string(c.step) + ", its state step " +
                             std::to_string(sim_.step_count()) + ": damaged, refusing to resume");
     min_mean_speed_ = c.lowest_mean_speed;
+    streak_ = c.equilibrium_streak;
     earlier_wall_seconds_ = c.wall_seconds;
-    truncate_thermo(dir_ / "thermo.csv", c.step);
+    truncate_rows(dir_ / "thermo.csv", c.step);
+    truncate_rows(dir_ / "structure.csv", c.step);
     pvd_ = PvdCollection::load(dir_ / "particles.pvd");
     pvd_.drop_after(sim_.time());
     std::cerr << "dempack pack: resumed " << dir_.string() << " at step " << c.step << " (t = " << sim_.time()
@@ -300,6 +311,21 @@ class PackRun {
     last_row_wall_ = last_checkpoint_wall_ = Clock::now();
     row_step_ = sim_.step_count();
     std::uint64_t steps_this_session = 0;
+    if (req_.resume) {
+      // A run killed after the checkpoint of the step where it stopped, before its final files:
+      // it stops there again.
+      const MotionStats m = motion_stats(sim_.particles());
+      const std::uint64_t now = sim_.step_count();
+      StopReason r = StopReason::none;
+      if (rule_.tests_equilibrium() && streak_ >= rule_.consecutive)
+        r = rule_.equilibrium_holds(sim_.time(), equilibrium(sim_, s_.run.gravity, m));
+      if (r == StopReason::none && now > 0 && now % stop_check_interval == 0 && now < max_steps)
+        r = rule_.check(sim_.time(), m.mean_speed);
+      if (r != StopReason::none) {
+        final_stats_ = m;
+        return r;
+      }
+    }
     while (true) {
       const std::uint64_t now = sim_.step_count();
       if (now >= max_steps) {   // resumed from the final checkpoint of a finished run
@@ -308,7 +334,9 @@ class PackRun {
       }
       std::uint64_t next = std::min({next_multiple(now, stop_check_interval), next_multiple(now, out.progress_every_steps),
                                      next_multiple(now, out.snapshot_every_steps),
-                                     next_multiple(now, out.checkpoint_every_steps), max_steps});
+                                     next_multiple(now, out.checkpoint_every_steps), next_multiple(now, out.structure_every_steps),
+                                     next_multiple(now, rule_.tests_equilibrium() ? s_.run.stop_check_every_steps : 0),
+                                     max_steps});
       if (req_.stop_after_steps) next = std::min(next, sim_.step_count() - steps_this_session + req_.stop_after_steps);
       sim_.run(next - now);
       steps_this_session += next - now;
@@ -318,12 +346,23 @@ class PackRun {
       const double seconds_since_row = std::chrono::duration<double>(Clock::now() - last_row_wall_).count();
       if (step % out.progress_every_steps == 0 || seconds_since_row >= out.progress_seconds) progress(m);
       if (out.snapshot_every_steps && step % out.snapshot_every_steps == 0) snapshot();
+      if (out.structure_every_steps && step % out.structure_every_steps == 0) structure_row(m);
+      // The equilibrium check counts before a checkpoint is written, so that the checkpoint of
+      // this step carries the count that includes it.
+      const StopReason equilibrium_stop =
+          rule_.tests_equilibrium() && step % s_.run.stop_check_every_steps == 0
+              ? rule_.check_equilibrium(sim_.time(), equilibrium(sim_, s_.run.gravity, m), streak_)
+              : StopReason::none;
       const double seconds_since_ckpt = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall_).count();
       if ((out.checkpoint_every_steps && step % out.checkpoint_every_steps == 0) ||
           (out.checkpoint_seconds > 0 && seconds_since_ckpt >= out.checkpoint_seconds))
         write_checkpoint_now();
       // The stop rule first: an interruption at a step where the rule holds would otherwise let
       // the resumed run go past the step where an uninterrupted one stops.
+      if (equilibrium_stop != StopReason::none) {
+        final_stats_ = m;
+        return equilibrium_stop;
+      }
       if (step % stop_check_interval == 0 || step >= max_steps) {
         const StopReason r = rule_.check(sim_.time(), m.mean_speed);
         if (r != StopReason::none || step >= max_steps) {
@@ -362,6 +401,21 @@ class PackRun {
     row_step_ = step;
   }
 
+  /// A structure.csv row: the paper's porosity, coordination and RDF peak of the current state
+  /// (the full analysis), with the equilibrium ratios of the stop rules.
+  void structure_row(const MotionStats& m) {
+    const auto packing = analysis::packing_from_simulation(sim_);
+    const analysis::AnalysisResult a = analysis::analyze(packing, analysis_options(s_));
+    const Equilibrium e = equilibrium(sim_, s_.run.gravity, m);
+    const double d = a.mean_diameter;
+    char line[512];
+    std::snprintf(line, sizeof line, "%llu,%.9g,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%.4f,%.4f",
+                  static_cast<unsigned long long>(sim_.step_count()), sim_.time(), m.mean_speed, m.kinetic_energy,
+                  e.kinetic_energy_ratio, e.unbalanced_force_ratio, a.porosity.bed.porosity, a.porosity.bulk.porosity,
+                  a.coordination.pairs_only.all, analysis::peak_position(a.rdf, 0.5 * d, 1.5 * d) / d);
+    std::ofstream(dir_ / "structure.csv", std::ios::app) << line << "\n";
+  }
+
   void snapshot() {
     std::vector<Vec3> net;
     std::vector<std::int32_t> z;
@@ -378,6 +432,7 @@ class PackRun {
     c.scenario = s_.to_toml();
     c.step = sim_.step_count();
     c.lowest_mean_speed = min_mean_speed_;
+    c.equilibrium_streak = streak_;
     c.wall_seconds = earlier_wall_seconds_ + std::chrono::duration<double>(Clock::now() - started_).count();
     std::ostringstream os;
     sim_.write_state(os);
@@ -393,6 +448,8 @@ class PackRun {
     write_checkpoint_now();
     if (!interrupted && (s_.output.snapshot_every_steps == 0 || sim_.step_count() % s_.output.snapshot_every_steps != 0))
       snapshot();
+    if (!interrupted && s_.output.structure_every_steps && sim_.step_count() % s_.output.structure_every_steps != 0)
+      structure_row(final_stats_);
     const double wall = std::chrono::duration<double>(Clock::now() - started_).count();
 
     json::Value summary{json::Object{}};
@@ -408,7 +465,14 @@ class PackRun {
     summary.set("stop_reason", to_string(reason));
     summary.set("stop_rule", json::Object{{"mean_speed_threshold", rule_.mean_speed},
                                           {"min_time", rule_.min_time},
-                                          {"max_time", rule_.max_time}});
+                                          {"max_time", rule_.max_time},
+                                          {"unbalanced_force_threshold", rule_.unbalanced_force},
+                                          {"kinetic_energy_ratio_threshold", rule_.kinetic_energy_ratio},
+                                          {"equilibrium_check_every_steps", s_.run.stop_check_every_steps},
+                                          {"equilibrium_consecutive_checks", s_.run.stop_consecutive_checks}});
+    const Equilibrium eq = equilibrium(sim_, s_.run.gravity, final_stats_);
+    summary.set("final_equilibrium", json::Object{{"unbalanced_force_ratio", eq.unbalanced_force_ratio},
+                                                  {"kinetic_energy_ratio", eq.kinetic_energy_ratio}});
     summary.set("final_mean_speed", final_stats_.mean_speed);
     summary.set("final_max_speed", final_stats_.max_speed);
     summary.set("final_kinetic_energy", final_stats_.kinetic_energy);
@@ -452,6 +516,7 @@ class PackRun {
   Clock::time_point last_row_wall_, last_checkpoint_wall_;
   std::uint64_t row_step_ = 0;
   double min_mean_speed_ = INFINITY;
+  std::uint64_t streak_ = 0;            ///< consecutive equilibrium checks passed
   double earlier_wall_seconds_ = 0;   ///< wall time of the sessions before a resume
   MotionStats final_stats_;
 };

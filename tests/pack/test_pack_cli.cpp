@@ -5,6 +5,7 @@
 #include "support/run_dempack.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -267,6 +268,40 @@ TEST_CASE("pack: a run interrupted at a step where the stop rule holds stops the
   const std::string split = slurp(b / "summary.json");
   CHECK(json_string_field(split, "stop_reason") == "mean_speed");
   CHECK(json_string_field(split, "state_checksum") == json_string_field(whole, "state_checksum"));
+}
+
+TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run stops at the same step") {
+  // Checked every 10000 steps, twice in a row below 5%: the 40-sphere bed settles in about 2 ms.
+  const std::string rule = small_bed +
+                           " --set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set "
+                           "run.stop_check_every_steps=10000 --set run.stop_consecutive_checks=2 --set "
+                           "output.structure_every_steps=20000";
+  const fs::path a = fresh_dir("ufr_whole"), b = fresh_dir("ufr_split"), c = fresh_dir("ufr_at_stop");
+  const Result whole = run(rule + " --out " + a.string());
+  REQUIRE_MESSAGE(whole.status == 0, whole.output);
+  const std::string summary = slurp(a / "summary.json");
+  CHECK(json_string_field(summary, "stop_reason") == "unbalanced_force");
+  const dempack::Checkpoint final_state = dempack::read_checkpoint(a / "checkpoint.bin");
+  const std::uint64_t stop_step = final_state.step;
+  CHECK(stop_step < 400000);
+  CHECK(stop_step % 10000 == 0);
+  CHECK(final_state.equilibrium_streak == 2);
+  const std::string structure = slurp(a / "structure.csv");
+  CHECK(structure.rfind("step,time_s,mean_speed_m_s,kinetic_energy_J,kinetic_energy_ratio,unbalanced_force_ratio", 0) == 0);
+  CHECK(summary.find("\"unbalanced_force_threshold\": 0.05") != std::string::npos);
+
+  // Interrupted one check before the stop (one of the two checks counted) and resumed.
+  REQUIRE(run(rule + " --out " + b.string() + " --stop-after-steps " + std::to_string(stop_step - 10000)).status == 0);
+  CHECK(dempack::read_checkpoint(b / "checkpoint.bin").equilibrium_streak == 1);
+  REQUIRE(run("--resume " + b.string()).status == 0);
+  const std::string split = slurp(b / "summary.json");
+  CHECK(json_string_field(split, "stop_reason") == "unbalanced_force");
+  CHECK(json_string_field(split, "state_checksum") == json_string_field(summary, "state_checksum"));
+  CHECK(slurp(b / "structure.csv") == structure);
+  // Interrupted at the stop step itself: the rule, tested first, stops it there.
+  REQUIRE(run(rule + " --out " + c.string() + " --stop-after-steps " + std::to_string(stop_step)).status == 0);
+  CHECK(json_string_field(slurp(c / "summary.json"), "stop_reason") == "unbalanced_force");
+  CHECK(json_string_field(slurp(c / "summary.json"), "state_checksum") == json_string_field(summary, "state_checksum"));
 }
 
 TEST_CASE("pack: the output folder policy protects earlier runs and other files") {

@@ -1,12 +1,16 @@
-// The stop rule (the paper's mean-speed criterion with a minimum time and a cap), the motion
-// statistics it reads, and the time-left estimate of the progress rows.
+// The stop rules (the paper's mean-speed criterion with a minimum time and a cap; the
+// unbalanced-force and kinetic-energy rules of a settled bed), the motion statistics and
+// equilibrium measures they read, and the time-left estimate of the progress rows.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
+#include <dempack/contact/dispatch.hpp>
 #include <dempack/solver/progress.hpp>
+#include <dempack/solver/simulation.hpp>
 #include <dempack/solver/stop.hpp>
 
 using namespace dempack;
@@ -54,4 +58,59 @@ TEST_CASE("progress rows: thermo.csv has one value per header column") {
   CHECK(commas(line) == commas(header));
   CHECK(line.rfind("42,", 0) == 0);
   CHECK(progress_line(r).find("time left unknown") != std::string::npos);
+}
+
+TEST_CASE("equilibrium rules: every rule that is on must hold, at enough consecutive checks") {
+  StopRule rule{1e-8, 0.01, 0.2, 0.01, 0.0, 3};
+  CHECK(rule.tests_equilibrium());
+  std::uint64_t streak = 0;
+  const Equilibrium settled{0.005, 1e-9}, loose{0.02, 1e-9};
+  CHECK(rule.check_equilibrium(0.005, settled, streak) == StopReason::none);   // before min_time
+  CHECK(streak == 0);
+  CHECK(rule.check_equilibrium(0.02, settled, streak) == StopReason::none);
+  CHECK(rule.check_equilibrium(0.03, settled, streak) == StopReason::none);
+  CHECK(rule.check_equilibrium(0.04, loose, streak) == StopReason::none);      // the streak is broken
+  CHECK(streak == 0);
+  for (int k = 0; k < 2; ++k) CHECK(rule.check_equilibrium(0.05, settled, streak) == StopReason::none);
+  CHECK(rule.check_equilibrium(0.06, settled, streak) == StopReason::unbalanced_force);
+  CHECK(streak == 3);
+  // Both rules on: a quiet bed out of balance, or a balanced one still moving, is not settled.
+  const StopRule both{1e-8, 0.0, 0.2, 0.01, 1e-6, 1};
+  CHECK(both.equilibrium_holds(1.0, {0.005, 1e-5}) == StopReason::none);
+  CHECK(both.equilibrium_holds(1.0, {0.05, 1e-9}) == StopReason::none);
+  CHECK(both.equilibrium_holds(1.0, {0.005, 1e-9}) == StopReason::unbalanced_force);
+  const StopRule energy{1e-8, 0.0, 0.2, 0.0, 1e-6, 1};
+  CHECK(energy.equilibrium_holds(1.0, {INFINITY, 1e-9}) == StopReason::kinetic_energy);
+  CHECK_FALSE(StopRule{}.tests_equilibrium());
+  CHECK(StopRule{}.equilibrium_holds(1.0, {0.0, 0.0}) == StopReason::none);
+  CHECK(to_string(StopReason::unbalanced_force) == "unbalanced_force");
+  CHECK(to_string(StopReason::kinetic_energy) == "kinetic_energy");
+}
+
+TEST_CASE("equilibrium measures: a sphere in free fall is unbalanced, one resting on the floor balanced") {
+  Material m;
+  m.young_modulus = 2e8;   // soft: the contact settles within the run
+  m.restitution = 0.1;
+  const double g = 9.81, r = 75e-6;
+  const Box box{Vec3(-1e-3, -1e-3, 0), Vec3(1e-3, 1e-3, 2e-3)};
+  SimulationConfig config;
+  config.dt = 2e-7;
+  config.gravity = Vec3(0, 0, -g);
+  ParticleSystem falling, resting;
+  falling.add(Vec3(0, 0, 1e-3), r, m);
+  resting.add(Vec3(0, 0, r), r, m);
+  Simulation<HertzModel> fall({m}, 0, falling, box, config), rest({m}, 0, resting, box, config);
+  fall.run(10);
+  rest.run(20000);   // 4 ms: the contact oscillation dies out
+  const double lift = fall.particles().mass[0] * g * 2 * r;
+
+  const MotionStats mf = motion_stats(fall.particles());
+  const Equilibrium ef = equilibrium(fall, g, mf);
+  CHECK(std::isinf(ef.unbalanced_force_ratio));   // no contact: nothing balances gravity
+  CHECK(ef.kinetic_energy_ratio == doctest::Approx(mf.kinetic_energy / lift).epsilon(1e-12));
+
+  const Equilibrium er = equilibrium(rest, g, motion_stats(rest.particles()));
+  // The floor carries the weight: the net force is a tiny fraction of the contact force m g.
+  CHECK(er.unbalanced_force_ratio < 1e-6);
+  CHECK(er.kinetic_energy_ratio < 1e-12);
 }

@@ -4,7 +4,9 @@
 //   magic "DEMPACK-CKPT\n" (13 bytes) | u64 FNV-1a hash of everything after it | u32 format version |
 //   u32 length + dempack version string | u32 length + model name | u32 length + scenario (TOML text) |
 //   u64 step | f64 lowest mean speed after the minimum time | f64 wall seconds so far |
-//   u64 payload length | payload
+//   (version 2:) u64 consecutive equilibrium checks passed | u64 payload length | payload
+//
+// Version 1 files (without the equilibrium count, which they read as 0) are still read.
 //
 // Written to "<path>.tmp", flushed to disk and renamed, so a run killed while writing leaves the
 // previous checkpoint intact. Reading refuses, with a message saying which, a file that is not a checkpoint, one of
@@ -33,7 +35,7 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 
 struct Checkpoint {
   std::string dempack_version;
@@ -42,6 +44,7 @@ struct Checkpoint {
   std::uint64_t step = 0;
   double lowest_mean_speed = INFINITY;   ///< m/s, of the run so far (the stop rule's reach)
   double wall_seconds = 0;               ///< wall-clock time of the run so far, all sessions
+  std::uint64_t equilibrium_streak = 0;  ///< consecutive equilibrium checks passed (stop rule state)
   std::string payload;                   ///< Simulation::write_state bytes
 };
 
@@ -107,6 +110,7 @@ inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint
   detail::put(body, c.step);
   detail::put(body, c.lowest_mean_speed);
   detail::put(body, c.wall_seconds);
+  detail::put(body, c.equilibrium_streak);
   detail::put(body, static_cast<std::uint64_t>(c.payload.size()));
   body.write(c.payload.data(), static_cast<std::streamsize>(c.payload.size()));
   const std::string bytes = body.str();
@@ -140,9 +144,9 @@ inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::
   if (detail::fnv1a(bytes.substr(detail::checkpoint_magic_size + sizeof hash)) != hash)
     throw CheckpointError("checkpoint " + path.string() + " is damaged or truncated (checksum mismatch): refusing to resume");
   const auto version = r.get<std::uint32_t>();
-  if (version != checkpoint_format_version)
+  if (version != checkpoint_format_version && version != 1)
     throw CheckpointError("checkpoint " + path.string() + " has format version " + std::to_string(version) +
-                          "; this dempack (" + version_string + ") reads version " +
+                          "; this dempack (" + version_string + ") reads versions 1 to " +
                           std::to_string(checkpoint_format_version));
   Checkpoint c;
   c.dempack_version = r.get_string();
@@ -154,6 +158,7 @@ inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::
   c.step = r.get<std::uint64_t>();
   c.lowest_mean_speed = r.get<double>();
   c.wall_seconds = r.get<double>();
+  if (version >= 2) c.equilibrium_streak = r.get<std::uint64_t>();
   const auto size = r.get<std::uint64_t>();
   if (!expected_model.empty() && c.model_name != expected_model)
     throw CheckpointError("checkpoint " + path.string() + " was written by contact model '" + c.model_name +

@@ -72,6 +72,11 @@ struct RunSettings {
   double min_time = 0.0;           ///< s, before which the stop rule is not tested; 0 = the free-fall
                                    ///< time sqrt(2 H / g) from the box top
   double max_time = 0.2;           ///< s, the cap (the paper's final time)
+  double stop_unbalanced_force = 0;       ///< settled when mean |net force| / mean |contact force| is
+                                          ///< below this (Yade's unbalanced force); 0 = off
+  double stop_kinetic_energy_ratio = 0;   ///< settled when KE / sum m g d is below this; 0 = off
+  std::uint64_t stop_check_every_steps = 100000;  ///< the two rules above are tested at these step multiples
+  std::uint64_t stop_consecutive_checks = 1;      ///< ... and must hold at this many checks in a row
   bool allow_large_dt = false;     ///< accept dt > 0.3 Rayleigh times
   double skin_fraction = 0.2;      ///< neighbour skin = skin_fraction * the smallest radius (as
                                    ///< SimulationConfig's automatic skin, default_skin_fraction)
@@ -88,6 +93,8 @@ struct OutputSettings {
   std::uint64_t snapshot_every_steps = 1000000;    ///< VTK snapshots; 0 = the final state only
   std::uint64_t checkpoint_every_steps = 1000000;  ///< 0 = no step-based checkpoints
   double checkpoint_seconds = 600.0;               ///< wall s between checkpoints; 0 = none by time
+  std::uint64_t structure_every_steps = 1000000;   ///< a structure.csv row (porosity, Z, RDF peak,
+                                                   ///< equilibrium ratios); 0 = off
 };
 
 /// [analysis]: the packing analysis of the final state (issue 5).
@@ -218,6 +225,16 @@ struct Scenario {
     require(run.skin_fraction > 0 && run.skin_fraction <= 10, "run.skin_fraction", run.skin_fraction,
             "must be in (0, 10]");
     require(run.threads <= 4096, "run.threads", static_cast<double>(run.threads), "must be <= 4096 (0 = default)");
+    require(run.stop_unbalanced_force >= 0 && std::isfinite(run.stop_unbalanced_force), "run.stop_unbalanced_force",
+            run.stop_unbalanced_force, "must be >= 0 (0 = off)");
+    require(run.stop_kinetic_energy_ratio >= 0 && std::isfinite(run.stop_kinetic_energy_ratio),
+            "run.stop_kinetic_energy_ratio", run.stop_kinetic_energy_ratio, "must be >= 0 (0 = off)");
+    require(run.stop_check_every_steps >= 1, "run.stop_check_every_steps",
+            static_cast<double>(run.stop_check_every_steps), "must be >= 1");
+    require(run.stop_consecutive_checks >= 1, "run.stop_consecutive_checks",
+            static_cast<double>(run.stop_consecutive_checks), "must be >= 1");
+    require(!(run.stop_kinetic_energy_ratio > 0) || run.gravity > 0, "run.stop_kinetic_energy_ratio",
+            run.stop_kinetic_energy_ratio, "needs gravity (the ratio is KE / sum m g d)");
   }
 
   void validate_output() const {
@@ -296,6 +313,10 @@ void visit_scenario_fields(S& s, F&& f) {
   f("run", "stop_mean_speed", r.stop_mean_speed, "m/s, settled below this mean speed");
   f("run", "min_time", r.min_time, "s, stop rule not tested before; 0 = free-fall time from the box top");
   f("run", "max_time", r.max_time, "s, cap");
+  f("run", "stop_unbalanced_force", r.stop_unbalanced_force, "settled below this mean |net F| / mean |contact F|; 0 = off");
+  f("run", "stop_kinetic_energy_ratio", r.stop_kinetic_energy_ratio, "settled below this KE / sum m g d; 0 = off");
+  f("run", "stop_check_every_steps", r.stop_check_every_steps, "the two rules above are tested every this many steps");
+  f("run", "stop_consecutive_checks", r.stop_consecutive_checks, "and must hold at this many checks in a row");
   f("run", "allow_large_dt", r.allow_large_dt, "accept dt > 0.3 Rayleigh times");
   f("run", "skin_fraction", r.skin_fraction, "neighbour skin / smallest radius");
   f("run", "threads", r.threads, "0 = OpenMP default");
@@ -306,6 +327,7 @@ void visit_scenario_fields(S& s, F&& f) {
   f("output", "snapshot_every_steps", o.snapshot_every_steps, "0 = final state only");
   f("output", "checkpoint_every_steps", o.checkpoint_every_steps, "0 = off");
   f("output", "checkpoint_seconds", o.checkpoint_seconds, "s of wall time, 0 = off");
+  f("output", "structure_every_steps", o.structure_every_steps, "structure.csv rows; 0 = off");
   auto& a = s.analysis;
   f("analysis", "contact_factor", a.contact_factor, "contact when distance < factor (r_i + r_j)");
   f("analysis", "porosity_margin_diameters", a.porosity_margin_diameters, "mean diameters");

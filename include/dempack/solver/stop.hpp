@@ -4,6 +4,12 @@
 // would hold at once), and a time cap (0.2 s, the paper's final time) ends runs whose mean speed
 // never gets that low: formulas.md section 6 shows that the CDT rolling torque keeps particles
 // jittering near rest, so the reached mean speed is reported rather than assumed.
+//
+// Two rules that a settled bed does reach, both off unless set (docs/STOPPING.md):
+// - the unbalanced-force ratio (Yade's unbalancedForce, its standard test of static equilibrium):
+//   the mean over particles of |net force| (contacts + gravity) over the mean contact force;
+// - the kinetic-energy ratio (as LAMMPS' fix halt on ke): the kinetic energy over sum m_i g d_i,
+//   the work of lifting every particle by its own diameter, so one threshold fits every size.
 #include <cmath>
 #include <cstddef>
 #include <string_view>
@@ -12,21 +18,55 @@
 
 namespace dempack {
 
-enum class StopReason { none, mean_speed, time_cap, signal };
+enum class StopReason { none, mean_speed, time_cap, signal, unbalanced_force, kinetic_energy };
 
 inline std::string_view to_string(StopReason r) {
   switch (r) {
     case StopReason::mean_speed: return "mean_speed";
     case StopReason::time_cap: return "time_cap";
     case StopReason::signal: return "signal";
+    case StopReason::unbalanced_force: return "unbalanced_force";
+    case StopReason::kinetic_energy: return "kinetic_energy";
     default: return "none";
   }
 }
+
+/// How far a state is from static equilibrium (NaN when not measured).
+struct Equilibrium {
+  double unbalanced_force_ratio = NAN;   ///< mean_i |F_i| / mean over contacts |F_c|; inf without contacts
+  double kinetic_energy_ratio = NAN;     ///< KE / sum_i m_i g d_i
+};
 
 struct StopRule {
   double mean_speed = 1e-8;   ///< m/s
   double min_time = 0.0;      ///< s; the rule is not tested before it
   double max_time = 0.2;      ///< s
+  double unbalanced_force = 0;       ///< settled when the unbalanced-force ratio is below this; 0 = off
+  double kinetic_energy_ratio = 0;   ///< settled when KE / sum m g d is below this; 0 = off
+  /// The equilibrium rules must hold at this many consecutive checks: one instant below the
+  /// threshold can be a bed passing through a quiet moment, not a settled one.
+  std::uint64_t consecutive = 1;
+
+  bool tests_equilibrium() const { return unbalanced_force > 0 || kinetic_energy_ratio > 0; }
+
+  /// Which equilibrium rule holds for state `e` at `time` (none before min_time). Every rule that
+  /// is on must hold: a bed with little net force can still be sliding, one with little kinetic
+  /// energy can still be out of balance.
+  StopReason equilibrium_holds(double time, const Equilibrium& e) const {
+    if (time < min_time || !tests_equilibrium()) return StopReason::none;
+    const bool force_ok = !(unbalanced_force > 0) || e.unbalanced_force_ratio < unbalanced_force;
+    const bool energy_ok = !(kinetic_energy_ratio > 0) || e.kinetic_energy_ratio < kinetic_energy_ratio;
+    if (!force_ok || !energy_ok) return StopReason::none;
+    return unbalanced_force > 0 ? StopReason::unbalanced_force : StopReason::kinetic_energy;
+  }
+
+  /// The equilibrium rules at one check: `streak` counts the consecutive checks at which they held
+  /// (updated here; a checkpoint keeps it); the run stops when it reaches `consecutive`.
+  StopReason check_equilibrium(double time, const Equilibrium& e, std::uint64_t& streak) const {
+    const StopReason r = equilibrium_holds(time, e);
+    streak = r == StopReason::none ? 0 : streak + 1;
+    return streak >= consecutive ? r : StopReason::none;
+  }
 
   StopReason check(double time, double mean_speed_now) const {
     if (time >= min_time && mean_speed_now < mean_speed) return StopReason::mean_speed;
@@ -58,6 +98,33 @@ inline MotionStats motion_stats(const ParticleSystem& p) {
   }
   if (p.size() > 0) s.mean_speed /= static_cast<double>(p.size());
   return s;
+}
+
+/// The equilibrium measures of a simulation's current state under gravity g (m/s^2, magnitude).
+/// The particles' forces are those of the last step (contacts + gravity); the contact forces are
+/// evaluated at the current state by Sim::for_each_contact (touching contacts, walls included).
+/// Sums in a fixed order: the result does not depend on the thread count.
+template <class Sim>
+Equilibrium equilibrium(const Sim& sim, double g, const MotionStats& m) {
+  const ParticleSystem& p = sim.particles();
+  Equilibrium e;
+  double net = 0, lift = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    net += p.force[i].norm();
+    lift += p.mass[i] * g * 2.0 * p.radius[i];
+  }
+  double contact_sum = 0;
+  std::size_t contacts = 0;
+  sim.for_each_contact([&](std::size_t, long, const auto& f) {
+    contact_sum += f.force.norm();
+    ++contacts;
+  });
+  const double n = static_cast<double>(p.size());
+  e.unbalanced_force_ratio = contacts == 0 || contact_sum == 0
+                                 ? INFINITY
+                                 : (net / n) / (contact_sum / static_cast<double>(contacts));
+  e.kinetic_energy_ratio = lift > 0 ? m.kinetic_energy / lift : NAN;
+  return e;
 }
 
 }  // namespace dempack
