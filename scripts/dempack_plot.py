@@ -17,6 +17,8 @@ run DIR reads, each when present:
     force_distribution_wall.csv,
     net_force_distribution.csv       -> force_distributions   density against f/<f>
     thermo.csv                       -> thermo       mean speed and kinetic energy against time
+    structure.csv                    -> structure    porosity, Z and the stop rules' equilibrium
+                                                     ratios against time
 
 study DIR reads study_info.csv, axes.csv and cells.csv (required) and curves_rdf.csv,
 curves_force.csv (optional). When the axes are the paper's (radius, distribution, model,
@@ -336,10 +338,38 @@ def plot_thermo_run(d: Path, out: Path, title: str, written: list[Path]) -> None
     save(fig, out, "thermo", written)
 
 
-RUN_PLOTS = (plot_rdf_run, plot_profile_run, plot_coordination_run, plot_forces_run, plot_thermo_run)
+def plot_structure_run(d: Path, out: Path, title: str, written: list[Path]) -> None:
+    """How the packing settles: its structure and distance from equilibrium along the run."""
+    t = read_optional(d / "structure.csv", ["time_s", "porosity", "coordination_number",
+                                            "unbalanced_force_ratio", "kinetic_energy_ratio"])
+    if t is None or len(t.rows) < 2:
+        return
+    time = t.numbers("time_s")
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 6), sharex=True, layout="constrained")
+    a1.plot(time, t.numbers("porosity"), lw=1.2, color="C0")
+    a1.set_ylabel("bed porosity (-)", color="C0")
+    z = a1.twinx()
+    z.plot(time, t.numbers("coordination_number"), lw=1.2, color="C3")
+    z.set_ylabel("coordination number (-)", color="C3")
+    a1.set_title("(a) structure", loc="left")
+    for col, label, color in (("unbalanced_force_ratio", "unbalanced force ratio", "C1"),
+                              ("kinetic_energy_ratio", "KE / sum m g d", "C2")):
+        v = t.numbers(col)
+        a2.plot(time, np.where(np.isfinite(v) & (v > 0), v, np.nan), lw=1.2, color=color, label=label)
+    a2.set_yscale("log")
+    a2.set_ylabel("ratio (-)")
+    a2.set_xlabel("simulated time (s)")
+    a2.set_title("(b) distance from equilibrium (the stop rules, docs/STOPPING.md)", loc="left")
+    a2.legend()
+    header(fig, title, ["structure along the run (structure.csv)"])
+    save(fig, out, "structure", written)
+
+
+RUN_PLOTS = (plot_rdf_run, plot_profile_run, plot_coordination_run, plot_forces_run, plot_thermo_run,
+             plot_structure_run)
 RUN_FILES = ("rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv",
              "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv",
-             "thermo.csv")
+             "thermo.csv", "structure.csv")
 
 
 def cmd_run(d: Path) -> list[Path]:

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -254,6 +255,14 @@ TEST_CASE("pack: the output folder has the summary, thermo rows, VTK series and 
   const std::string thermo = slurp(d / "thermo.csv");
   CHECK(thermo.rfind("step,time_s,mean_speed_m_s", 0) == 0);
   CHECK(fs::exists(d / "rdf.csv"));
+  CHECK(fs::exists(d / "structure.csv"));   // rows at steps 0 and 160000 (the final state)
+  // The figures beside the numbers, where Debian's matplotlib is installed.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+    for (const char* f : {"rdf.png", "solid_fraction_profile.png", "coordination_distribution.png", "thermo.png"})
+      CHECK_MESSAGE(fs::file_size(d / "figures" / f) > 10000, f);
+  } else {
+    MESSAGE("python3-matplotlib is not installed: the run's figures are not checked");
+  }
 }
 
 TEST_CASE("pack: a run interrupted at a step where the stop rule holds stops there, as an uninterrupted one") {
