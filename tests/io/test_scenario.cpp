@@ -285,7 +285,7 @@ TEST_CASE("every key printed by to_toml is accepted by --set with its printed va
     CHECK(s.to_toml() == text);
     ++keys;
   }
-  CHECK(keys == 61);   // name + 9 particles + 5 box + 2 x 10 material + 7 model + 8 run + 6 output + 5 analysis
+  CHECK(keys == 66);   // name + 9 particles + 5 box + 2 x 10 material + 7 model + 12 run + 7 output + 5 analysis
 }
 
 TEST_CASE("initial_state and time_step_report of a scenario: the reduced default passes the dt check") {

@@ -282,7 +282,7 @@ TEST_CASE("pack: a run interrupted at a step where the stop rule holds stops the
 TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run stops at the same step") {
   // Checked every 10000 steps, twice in a row below 5%: the 40-sphere bed settles in about 2 ms.
   const std::string rule = small_bed +
-                           " --set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set "
+                           " --set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set run.stop_kinetic_energy_ratio=0 --set "
                            "run.stop_check_every_steps=10000 --set run.stop_consecutive_checks=2 --set "
                            "output.structure_every_steps=20000";
   const fs::path a = fresh_dir("ufr_whole"), b = fresh_dir("ufr_split"), c = fresh_dir("ufr_at_stop");

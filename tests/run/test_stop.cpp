@@ -78,7 +78,8 @@ TEST_CASE("equilibrium rules: every rule that is on must hold, at enough consecu
   const StopRule both{1e-8, 0.0, 0.2, 0.01, 1e-6, 1};
   CHECK(both.equilibrium_holds(1.0, {0.005, 1e-5}) == StopReason::none);
   CHECK(both.equilibrium_holds(1.0, {0.05, 1e-9}) == StopReason::none);
-  CHECK(both.equilibrium_holds(1.0, {0.005, 1e-9}) == StopReason::unbalanced_force);
+  CHECK(both.equilibrium_holds(1.0, {0.005, 1e-9}) == StopReason::unbalanced_force_and_kinetic_energy);
+  CHECK(to_string(StopReason::unbalanced_force_and_kinetic_energy) == "unbalanced_force+kinetic_energy");
   const StopRule energy{1e-8, 0.0, 0.2, 0.0, 1e-6, 1};
   CHECK(energy.equilibrium_holds(1.0, {INFINITY, 1e-9}) == StopReason::kinetic_energy);
   CHECK_FALSE(StopRule{}.tests_equilibrium());

@@ -122,18 +122,29 @@ struct Scenario {
 
   /// `dempack pack` without arguments: 1000 particles, the box side scaled by sqrt(1000 / 4500) so
   /// that the number per base area, hence the bed depth in diameters (same initial porosity),
-  /// matches the paper's. The time cap is 0.03 s instead of 0.2 s so that the main job finishes in
-  /// minutes on two cores: the bed has fallen (free fall from the top takes 13 ms) and come nearly
-  /// to rest by then; summary.json reports the mean speed it reached.
+  /// matches the paper's. It stops when the bed has settled by the rule docs/STOPPING.md validates
+  /// on this scenario (kinetic energy below 1e-4 of sum m g d and unbalanced-force ratio below
+  /// 1e-3, at 3 checks 1 ms apart: about t = 0.03-0.045 s, where porosity, coordination number
+  /// and RDF peak equal those at 0.2 s within the seed-to-seed spread), or at the paper's 0.2 s.
   static Scenario reduced_default() {
     Scenario s;
     s.name = "default";
     s.particles.count = 1000;
-    s.run.max_time = 0.03;
+    apply_settled_rule(s);
     const double scale = std::sqrt(1000.0 / 4500.0);
     s.box.x *= scale;
     s.box.y *= scale;
     return s;
+  }
+
+  /// The stop rule validated in docs/STOPPING.md: KE / sum m g d < 1e-4 and unbalanced-force ratio
+  /// < 1e-3 at 3 consecutive checks 1e5 steps apart, the paper's 0.2 s as the cap.
+  static void apply_settled_rule(Scenario& s) {
+    s.run.stop_kinetic_energy_ratio = 1e-4;
+    s.run.stop_unbalanced_force = 1e-3;
+    s.run.stop_check_every_steps = 100000;
+    s.run.stop_consecutive_checks = 3;
+    s.run.max_time = 0.2;
   }
 
   /// Parses a scenario file's text. Keys not given keep their value in `base`; an unknown key or

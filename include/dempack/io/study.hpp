@@ -110,7 +110,8 @@ struct Study {
   /// dt = 2e-7 s, cap 0.05 s, no intermediate snapshots.
   void make_quick();
   /// --reduced: the paper's physics on the default scenario's smaller box: 1000 particles at the
-  /// paper's depth and initial porosity, cap 0.06 s (the 120 um bed needs 27 ms to fall).
+  /// paper's depth and initial porosity, stopped when settled by the default scenario's rule
+  /// (docs/STOPPING.md) or at the paper's 0.2 s.
   void make_reduced();
 
   /// The base scenario with the study's overrides (no axis applied).
@@ -420,7 +421,15 @@ inline void Study::make_quick() {
 inline void Study::make_reduced() {
   const Scenario b = base_scenario();
   for (auto& o : detail::study_shrink(b, 1000)) set.push_back(o);
-  set.push_back("run.max_time=0.06");
+  // The settled-bed rule of the default scenario (docs/STOPPING.md), the paper's cap.
+  Scenario r = b;
+  Scenario::apply_settled_rule(r);
+  const auto& run = r.run;
+  set.insert(set.end(), {"run.stop_kinetic_energy_ratio=" + detail::study_number_text(run.stop_kinetic_energy_ratio),
+                         "run.stop_unbalanced_force=" + detail::study_number_text(run.stop_unbalanced_force),
+                         "run.stop_check_every_steps=" + std::to_string(run.stop_check_every_steps),
+                         "run.stop_consecutive_checks=" + std::to_string(run.stop_consecutive_checks),
+                         "run.max_time=" + detail::study_number_text(run.max_time)});
   name += "-reduced";
 }
 

@@ -18,7 +18,7 @@
 
 namespace dempack {
 
-enum class StopReason { none, mean_speed, time_cap, signal, unbalanced_force, kinetic_energy };
+enum class StopReason { none, mean_speed, time_cap, signal, unbalanced_force, kinetic_energy, unbalanced_force_and_kinetic_energy };
 
 inline std::string_view to_string(StopReason r) {
   switch (r) {
@@ -27,6 +27,7 @@ inline std::string_view to_string(StopReason r) {
     case StopReason::signal: return "signal";
     case StopReason::unbalanced_force: return "unbalanced_force";
     case StopReason::kinetic_energy: return "kinetic_energy";
+    case StopReason::unbalanced_force_and_kinetic_energy: return "unbalanced_force+kinetic_energy";
     default: return "none";
   }
 }
@@ -57,6 +58,7 @@ struct StopRule {
     const bool force_ok = !(unbalanced_force > 0) || e.unbalanced_force_ratio < unbalanced_force;
     const bool energy_ok = !(kinetic_energy_ratio > 0) || e.kinetic_energy_ratio < kinetic_energy_ratio;
     if (!force_ok || !energy_ok) return StopReason::none;
+    if (unbalanced_force > 0 && kinetic_energy_ratio > 0) return StopReason::unbalanced_force_and_kinetic_energy;
     return unbalanced_force > 0 ? StopReason::unbalanced_force : StopReason::kinetic_energy;
   }
 
