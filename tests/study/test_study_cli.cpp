@@ -263,15 +263,24 @@ TEST_CASE("study: 3 shards and a merge give the report of the study run in one g
 TEST_CASE("study: interrupted and started again, it finishes with the same bits") {
   const std::string file = write_tiny("tiny_study_int");
   for (const char* d : {"tiny_int", "tiny_ref"}) fs::remove_all(d);
-  const auto ref = run_dempack("study", {file, "--out", "tiny_ref", "--jobs", "2", "--threads", "1", "--no-plots"});
+  // The Hertz half of the tiny study, one run at a time, each 2.5 times longer: several seconds in
+  // all, so that a SIGINT after one second lands while a run is going.
+  const std::vector<std::string> args = {file, "--only", "model=hertz", "--set", "run.max_time=0.004", "--jobs", "1",
+                                         "--threads", "1", "--no-plots", "--out"};
+  auto with_out = [&](const std::string& out) {
+    auto a = args;
+    a.push_back(out);
+    return a;
+  };
+  const auto ref = run_dempack("study", with_out("tiny_ref"));
   REQUIRE(ref.status == 0);
-  // SIGINT after a moment: the running scenarios write checkpoints and stop.
-  const std::string cmd = "timeout -s INT 2 " + dempack::test::shell_quote(dempack::test::dempack_program()) + " study " +
-                          file + " --out tiny_int --jobs 2 --threads 1 --no-plots >/dev/null 2>tiny_int.err";
+  std::string cmd = "timeout -s INT 1 " + dempack::test::shell_quote(dempack::test::dempack_program()) + " study";
+  for (const auto& a : with_out("tiny_int")) cmd.append(" ").append(dempack::test::shell_quote(a));
+  cmd.append(" >/dev/null 2>tiny_int.err");
   const int st = std::system(cmd.c_str());
   CAPTURE(read_text("tiny_int.err"));
-  CHECK(st != 0);
-  const auto again = run_dempack("study", {file, "--out", "tiny_int", "--jobs", "2", "--threads", "1", "--no-plots"});
+  CHECK(st != 0);   // interrupted, not finished
+  const auto again = run_dempack("study", with_out("tiny_int"));
   CAPTURE(again.err);
   REQUIRE(again.status == 0);
   CHECK(results_without_timing("tiny_int") == results_without_timing("tiny_ref"));
