@@ -10,10 +10,16 @@
 // approach (a CohesionLaw has no per-contact state, so formation/rupture hysteresis is not
 // modelled), and V is the same for every contact.
 //
-// A cohesion law is a struct with a name, a Params type built once per material pair by make(),
+// A cohesion law is a struct with a name, its parameters built once per material pair by make(),
 // a noexcept force() and a noexcept range() (the gap up to which it acts; the solver widens its
 // contact search by it). Its parameters that are not Material fields come in as a "liquid"
 // traits type, so one law serves any liquid.
+//
+// It is written as the library's own laws are: its parameters a template ParamsOf<T>, its force a
+// template over the value type T, with the vocabulary of dempack/simd/pack.hpp (lanes::select,
+// lanes::sqrt, ...) where one contact and a pack of contacts differ. The force loop then evaluates
+// it four contacts at a time, as fast as the built-in laws (a law written for double only works
+// too, one contact at a time: 2.3-3.9x slower per contact, BENCHMARKS.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,11 +44,13 @@ struct CapillaryBridge {
   static constexpr std::string_view name = "capillary";
   static constexpr bool adds_to_coulomb_limit = false;   // friction sees the normal law only
 
-  struct Params {
-    double pull_per_radius;   ///< 4 pi gamma cos(theta), N/m
-    double volume;            ///< V, m^3
-    double rupture_gap;       ///< m
+  template <class T>
+  struct ParamsOf {
+    T pull_per_radius;   ///< 4 pi gamma cos(theta), N/m
+    T volume;            ///< V, m^3
+    T rupture_gap;       ///< m
   };
+  using Params = ParamsOf<double>;
 
   static Params make(const dempack::PairProperties&, const dempack::ContactOptions&) {
     const double theta = Liquid::contact_angle;
@@ -50,12 +58,16 @@ struct CapillaryBridge {
             (1.0 + 0.5 * theta) * std::cbrt(Liquid::bridge_volume)};
   }
 
-  static double force(const Params& p, const dempack::ContactGeometry& g) noexcept {
-    const double h = std::max(g.gap(), 0.0);   // in contact the bridge pulls with its full force
-    if (h > p.rupture_gap) return 0.0;
-    const double r = g.radius_eff;             // R_i at a wall (a sphere-plane bridge)
-    const double fade = h > 0 ? 1.0 - 1.0 / std::sqrt(1.0 + p.volume / (dempack::pi * r * h * h)) : 1.0;
-    return -p.pull_per_radius * r * fade;
+  template <class T>
+  DEMPACK_LANES_INLINE static T force(const ParamsOf<T>& p, const dempack::ContactGeometryOf<T>& g) noexcept {
+    namespace lanes = dempack::lanes;
+    const T h = lanes::max(g.gap(), T(0.0));   // in contact the bridge pulls with its full force
+    const auto ruptured = h > p.rupture_gap;
+    if (lanes::all(ruptured)) return T(0.0);
+    const T r = g.radius_eff;                  // R_i at a wall (a sphere-plane bridge)
+    // At h = 0 the root is infinite and the fade 1: the contact value, with no test for it.
+    const T fade = 1.0 - 1.0 / lanes::sqrt(1.0 + p.volume / (dempack::pi * r * h * h));
+    return lanes::select(ruptured, T(0.0), T(-p.pull_per_radius * r * fade));
   }
 
   static double range(const Params& p, double, double) noexcept { return p.rupture_gap; }
@@ -71,6 +83,8 @@ using WetHertz = dempack::ContactModel<dempack::Hertz, dempack::TangentialHistor
 using WetHertzVdw = dempack::ContactModel<dempack::Hertz, dempack::TangentialHistory,
                                           dempack::CohesionSum<dempack::VanDerWaals, CapillaryBridge<Water>>,
                                           dempack::RollingCdt>;
+// Every law of these models is written over the value type: the force loop runs them batched.
+static_assert(WetHertz::lane_model && WetHertzVdw::lane_model);
 
 }  // namespace user
 

@@ -1,7 +1,8 @@
-// The four-at-a-time contact kernel (solver/detail/batch_kernel.inc) against the scalar loop that
-// calls each law's evaluate(): for every model of dispatch.hpp (and one without friction or
-// rolling), for pairs and walls, the forces, torques, history and diagnostics must be the same
-// bits. The theory: each lane performs the scalar law's IEEE operations in the same order. The
+// The four-at-a-time loops (solver/detail/batch_kernel.inc, AVX2 and portable) against the scalar
+// loop that calls each model's evaluate() one contact at a time: for every model of dispatch.hpp
+// (and one without friction or rolling), for pairs and walls, the forces, torques, history and
+// diagnostics must be the same bits. The theory: each lane performs the scalar law's IEEE
+// operations in the same order (the law is one source, a template over the value type). The
 // inputs are drawn to reach every branch of the laws: apart, in the van der Waals range, touching,
 // sticking and sliding, spinning or not, limitForce and sjkr2 on and off, one or two materials.
 #include <doctest/doctest.h>
@@ -195,9 +196,12 @@ void check_pairs(const Options& o, std::uint64_t seed) {
     }
     CHECK(bad == 0);
   };
-#if defined(DEMPACK_HAVE_SIMD_PACK)
+#if defined(DEMPACK_HAVE_AVX2_PACK)
   if (detail::cpu_has_avx2())
     compare("AVX2", [](auto&&... a) { return detail::avx2::pair_forces_batched<Model, true>(a...); });
+#endif
+#if defined(DEMPACK_HAVE_PACKS)
+  compare("portable pack", [](auto&&... a) { return detail::portable::pair_forces_batched<Model, true>(a...); });
 #endif
   compare("dispatch", [](auto&&... a) { return compute_pair_forces<Model, true>(a...); });
   // The set-up evaluation reads the history without writing it.
@@ -279,9 +283,12 @@ void check_walls(const Options& o, std::uint64_t seed) {
     for (std::size_t k = 0; k < h.size(); ++k) bad += !same_history(h[k], h_ref[k]);
     CHECK(bad == 0);
   };
-#if defined(DEMPACK_HAVE_SIMD_PACK)
+#if defined(DEMPACK_HAVE_AVX2_PACK)
   if (detail::cpu_has_avx2())
     compare("AVX2", [](auto&&... a) { return detail::avx2::wall_forces_batched<Model, true>(a...); });
+#endif
+#if defined(DEMPACK_HAVE_PACKS)
+  compare("portable pack", [](auto&&... a) { return detail::portable::wall_forces_batched<Model, true>(a...); });
 #endif
   compare("dispatch", [](auto&&... a) { return add_wall_forces<Model, true>(a...); });
 }
@@ -304,10 +311,12 @@ void check_model(std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("batch kernel: the same bits as each law's scalar evaluate, for every model") {
-#if defined(DEMPACK_HAVE_SIMD_PACK)
-  if (!detail::cpu_has_avx2()) MESSAGE("this CPU has no AVX2: only the scalar loop runs (and is compared with itself)");
+#if defined(DEMPACK_HAVE_AVX2_PACK)
+  if (!detail::cpu_has_avx2()) MESSAGE("this CPU has no AVX2: the AVX2 loops were not compared (the portable pack was)");
+#elif defined(DEMPACK_HAVE_PACKS)
+  MESSAGE("no AVX2 pack on this platform: the portable pack was compared");
 #else
-  MESSAGE("no SIMD kernel on this platform: the scalar loop is the only one");
+  MESSAGE("no pack type with this compiler: compared nothing (the scalar loop is the only one)");
 #endif
   SUBCASE("hertz") { check_model<HertzModel>(100); }
   SUBCASE("hertz + sjkr") { check_model<HertzSjkrModel>(200); }
@@ -323,16 +332,21 @@ TEST_CASE("batch kernel: the same bits as each law's scalar evaluate, for every 
 }
 
 namespace {
-/// Van der Waals under another name: a law the batch kernel does not know, as a user's own law.
-struct UserVanDerWaals : VanDerWaals {
+/// Van der Waals written for double only, as a user's own law can be: its model runs the scalar loops.
+struct UserVanDerWaals {
   static constexpr std::string_view name = "user-vdw";
+  static constexpr bool adds_to_coulomb_limit = false;
+  using Params = VanDerWaals::Params;
+  static Params make(const PairProperties& pp, const ContactOptions& o) { return VanDerWaals::make(pp, o); }
+  static double force(const Params& p, const ContactGeometry& g) noexcept { return VanDerWaals::force(p, g); }
+  static double range(const Params& p, double ri, double rj) noexcept { return VanDerWaals::range(p, ri, rj); }
 };
 }  // namespace
 
 TEST_CASE("a model with a user's own law runs the scalar loops, with the same bits as the batched kernel") {
   using Builtin = HertzSjkrVdwModel;
   using User = ContactModel<Hertz, TangentialHistory, CohesionSum<SimplifiedJkr, UserVanDerWaals>, RollingCdt>;
-#if defined(DEMPACK_HAVE_SIMD_PACK)
+#if defined(DEMPACK_HAVE_PACKS)
   static_assert(detail::batched_model<Builtin> && !detail::batched_model<User>);
 #endif
   const Material m = test::soft_material();

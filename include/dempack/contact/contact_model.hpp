@@ -5,11 +5,18 @@
 // A pair that does not touch gets only the cohesion force (vdW acts across a gap); its tangential
 // history is reset, unless ContactOptions::keep_history_until_rebuild asks for LIGGGHTS 3.8's
 // behaviour, where only the next neighbour rebuild drops it.
+//
+// Written once over the value type V: one contact (V = double), or a pack of contacts where every
+// law is written over a value type too (lane_model, concepts.hpp); then the force loop evaluates
+// the model four contacts at a time, with the bits of one at a time (every lane performs the
+// scalar IEEE operations in the same order). A model with a law written for double only runs one
+// contact at a time.
 #include <algorithm>
 #include <string>
 
 #include <dempack/contact/concepts.hpp>
 #include <dempack/core/material.hpp>
+#include <dempack/simd/fields.hpp>
 
 namespace dempack {
 
@@ -21,22 +28,32 @@ struct PairState {
   friend bool operator==(const PairState&, const PairState&) = default;
 };
 
-template <NormalLaw N, TangentialLaw T, CohesionLaw C, RollingLaw R>
+template <class N, class T, class C, class R>
+  requires(check_normal_law<N>() && check_tangential_law<T>() && check_cohesion_law<C>() && check_rolling_law<R>())
 struct ContactModel {
   using Normal = N;
   using Tangential = T;
   using Cohesion = C;
   using Rolling = R;
-  using History = PairState<typename T::State, typename R::State>;
 
-  struct Params {
-    typename N::Params normal;
-    typename T::Params tangential;
-    typename C::Params cohesion;
-    typename R::Params rolling;
-    double friction;                  ///< mu
+  /// Whether every law is written over a value type: the force loop then runs it batched.
+  static constexpr bool lane_model =
+      lane_normal_law<N> && lane_tangential_law<T> && lane_cohesion_law<C> && lane_rolling_law<R>;
+
+  template <class V>
+  struct ParamsOf {
+    law_params_t<N, V> normal;
+    law_params_t<T, V> tangential;
+    law_params_t<C, V> cohesion;
+    law_params_t<R, V> rolling;
+    V friction;                        ///< mu
     bool keep_history_until_rebuild;
   };
+  using Params = ParamsOf<double>;
+
+  template <class V>
+  using HistoryOf = PairState<law_state_t<T, V>, law_state_t<R, V>>;
+  using History = HistoryOf<double>;
 
   /// "hertz/history/sjkr+vdw/cdt": logged, written to summary.json and checked on restart.
   static std::string name() {
@@ -54,30 +71,71 @@ struct ContactModel {
   /// Largest gap beyond touching at which the model still acts, m (the neighbour cut-off adds it).
   static double range(const Params& p, double ri, double rj) { return C::range(p.cohesion, ri, rj); }
 
+  /// The normal law's per-pair constant for a pair with R* and m* (0 when the law declares none):
+  /// the force loop caches it per listed pair.
+  static double pair_constant(const Params& p, double radius_eff, double mass_eff) noexcept {
+    if constexpr (detail::HasPairConstant<N>) {
+      return N::pair_constant(p.normal, radius_eff, mass_eff);
+    } else {
+      (void)p, (void)radius_eff, (void)mass_eff;
+      return 0.0;
+    }
+  }
+
+  /// One contact.
   static PairForce evaluate(const Params& p, const ContactGeometry& g, History& h) noexcept {
-    PairForce out;
-    const double f_coh = C::force(p.cohesion, g);
-    if (!g.touching()) {
-      if (!p.keep_history_until_rebuild) h = History{};
+    return evaluate<double>(p, g, h, pair_constant(p, g.radius_eff, g.mass_eff));
+  }
+
+  /// One contact or a pack; `constant` is pair_constant() of each contact.
+  template <class V>
+  DEMPACK_LANES_INLINE static PairForceOf<V> evaluate(const ParamsOf<V>& p, const ContactGeometryOf<V>& g,
+                                                      HistoryOf<V>& h, const V& constant) noexcept {
+    using Vec = vec3_t<V>;
+    PairForceOf<V> out;
+    const V f_coh = C::force(p.cohesion, g);
+    const auto touching = g.touching();
+    if (lanes::none(touching)) {
+      if (!p.keep_history_until_rebuild) h = HistoryOf<V>{};
       out.normal_force = f_coh;
       out.force = f_coh * g.normal;
       return out;
     }
-    out.touching = true;
-    const NormalResult nr = N::evaluate(p.normal, g);
-    const double fn_law = nr.total();
-    const double fn_for_limit = C::adds_to_coulomb_limit ? fn_law + f_coh : fn_law;
-    const double coulomb_limit = p.friction * std::abs(fn_for_limit);
-    const Vec3 ft = T::evaluate(p.tangential, g, nr, coulomb_limit, h.tangential);
-    const Vec3 m_roll = R::torque(p.rolling, g, nr, h.rolling);
+    const HistoryOf<V> before = h;   // for the lanes of a pack that do not touch
+    const NormalResultOf<V> nr = normal(p.normal, g, constant);
+    const V fn_law = nr.total();
+    const V fn_for_limit = C::adds_to_coulomb_limit ? V(fn_law + f_coh) : fn_law;
+    const V coulomb_limit = p.friction * lanes::abs(fn_for_limit);
+    const Vec ft = T::evaluate(p.tangential, g, nr, coulomb_limit, h.tangential);
+    const Vec m_roll = R::torque(p.rolling, g, nr, h.rolling);
 
+    out.touching = touching;
     out.normal_force = fn_law + f_coh;
     out.force = out.normal_force * g.normal + ft;
     // Eq. 11: the tangential force acts at the contact point, at arm c_i = R_i - delta/2 from i.
-    const Vec3 n_cross_ft = g.normal.cross(ft);
+    const Vec n_cross_ft = g.normal.cross(ft);
     out.torque_i = -g.arm_i * n_cross_ft - m_roll;
     out.torque_j = -g.arm_j * n_cross_ft + m_roll;
+    if (!lanes::all(touching)) {   // a pack with lanes apart: as the branch above, lane by lane
+      out.normal_force = lanes::select(touching, out.normal_force, f_coh);
+      out.force = lanes::select(touching, out.force, Vec(f_coh * g.normal));
+      out.torque_i = lanes::select(touching, out.torque_i, Vec::Zero());
+      out.torque_j = lanes::select(touching, out.torque_j, Vec::Zero());
+      h = lanes::select_fields(touching, h, p.keep_history_until_rebuild ? before : HistoryOf<V>{});
+    }
     return out;
+  }
+
+ private:
+  template <class V>
+  DEMPACK_LANES_INLINE static NormalResultOf<V> normal(const law_params_t<N, V>& p, const ContactGeometryOf<V>& g,
+                                                       const V& constant) noexcept {
+    if constexpr (detail::HasPairConstant<N>) {
+      return N::evaluate(p, g, constant);
+    } else {
+      (void)constant;
+      return N::evaluate(p, g);
+    }
   }
 };
 

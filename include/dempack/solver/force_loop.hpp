@@ -15,11 +15,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include <dempack/contact/concepts.hpp>
 #include <dempack/contact/geometry.hpp>
@@ -30,16 +28,24 @@
 
 namespace dempack {
 
-/// The per-pair constant the batch kernel reads (Hooke's k_n for R*, m*); 0 when unused.
+/// The per-pair constant the loops read (Hooke's k_n for R*, m*); 0 when unused.
 template <ContactLaw Model>
 double normal_constant(const typename Model::Params& p, double radius_eff, double mass_eff) {
-#if defined(DEMPACK_HAVE_SIMD_PACK)
-  if constexpr (requires { typename Model::Normal; p.normal; })
-    return detail::normal_pair_constant<typename Model::Normal>(p.normal, radius_eff, mass_eff);
-#endif
-  (void)p, (void)radius_eff, (void)mass_eff;
-  return 0.0;
+  return Model::pair_constant(p, radius_eff, mass_eff);
 }
+
+namespace detail {
+/// Model::evaluate with the cached per-pair constant where the model takes one (ContactModel), so
+/// that the scalar loop does not recompute it per contact (the same bits: the same function).
+template <ContactLaw Model>
+PairForce evaluate_cached(const typename Model::Params& p, const ContactGeometry& g, typename Model::History& h,
+                          double constant) noexcept {
+  if constexpr (requires { Model::template evaluate<double>(p, g, h, constant); })
+    return Model::template evaluate<double>(p, g, h, constant);
+  else
+    return Model::evaluate(p, g, h);
+}
+}  // namespace detail
 
 /// Phase (a) for pairs [begin, end), one contact at a time with the model's own evaluate(): the
 /// reference, and the path of any model without a batch twin. With UpdateHistory false the
@@ -74,10 +80,10 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p,
                                             p.velocity[j], p.omega[i], p.omega[j], dt);
     PairForce f;
     if constexpr (UpdateHistory) {
-      f = Model::evaluate(in.table[in.param[k]], g, history[k]);
+      f = detail::evaluate_cached<Model>(in.table[in.param[k]], g, history[k], in.constant[k]);
     } else {
       History h = history[k];
-      f = Model::evaluate(in.table[in.param[k]], g, h);
+      f = detail::evaluate_cached<Model>(in.table[in.param[k]], g, h, in.constant[k]);
     }
     out[in.slot_i[k]] = ForceSlot{f.force, f.torque_i};
     out[in.slot_j[k]] = ForceSlot{-f.force, f.torque_j};
@@ -96,12 +102,16 @@ template <ContactLaw Model, bool UpdateHistory>
 ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,
                                  typename Model::History* history, ForceSlot* out, std::uint8_t* active,
                                  bool reset_when_out_of_reach, double dt, std::size_t begin, std::size_t end) noexcept {
-#if defined(DEMPACK_HAVE_SIMD_PACK)
+#if defined(DEMPACK_HAVE_AVX2_PACK)
   if constexpr (detail::batched_model<Model>) {
     if (detail::cpu_has_avx2())
       return detail::avx2::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, active,
                                                                      reset_when_out_of_reach, dt, begin, end);
   }
+#elif defined(DEMPACK_HAVE_PACKS)
+  if constexpr (detail::batched_model<Model>)
+    return detail::portable::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, active,
+                                                                       reset_when_out_of_reach, dt, begin, end);
 #endif
   return compute_pair_forces_scalar<Model, UpdateHistory>(p, in, history, out, active, reset_when_out_of_reach, dt,
                                                           begin, end);
@@ -153,25 +163,25 @@ struct Incidence {
 /// that of summing the interacting pairs alone, whatever else the list holds.
 inline void gather_pair_forces(ParticleSystem& p, const Incidence& inc, const ForceSlot* slot, std::size_t begin,
                                std::size_t end) noexcept {
-#if defined(__SSE2__)
+#if defined(DEMPACK_HAVE_PACKS)
   // The same component-wise sums, two components per instruction: a slot is six doubles
   // (fx fy | fz tx | ty tz).
   static_assert(sizeof(ForceSlot) == 6 * sizeof(double));
+  using simd::f64x2;
   const double* const base = slot != nullptr ? slot[0].force.data() : nullptr;   // no pairs: no slots
   for (std::size_t q = begin; q < end; ++q) {
-    __m128d a = _mm_setzero_pd(), b = _mm_setzero_pd(), c = _mm_setzero_pd();
+    f64x2 sum[3] = {};
     for (std::uint32_t s = inc.begin[q]; s < inc.begin[q + 1]; ++s) {
-      const double* x = base + 6 * static_cast<std::size_t>(s);
-      a = _mm_add_pd(a, _mm_loadu_pd(x));
-      b = _mm_add_pd(b, _mm_loadu_pd(x + 2));
-      c = _mm_add_pd(c, _mm_loadu_pd(x + 4));
+      f64x2 x[3];
+      std::memcpy(x, base + 6 * static_cast<std::size_t>(s), sizeof x);
+      sum[0] += x[0];
+      sum[1] += x[1];
+      sum[2] += x[2];
     }
-    double* f = p.force[q].data();
-    double* t = p.torque[q].data();
-    _mm_storeu_pd(f, a);
-    _mm_store_sd(f + 2, b);
-    _mm_storeh_pd(t, b);
-    _mm_storeu_pd(t + 1, c);
+    double ft[6];
+    std::memcpy(ft, sum, sizeof ft);
+    p.force[q] = Vec3(ft[0], ft[1], ft[2]);
+    p.torque[q] = Vec3(ft[3], ft[4], ft[5]);
   }
 #else
   for (std::size_t q = begin; q < end; ++q) {
@@ -222,7 +232,7 @@ ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
           wall_geometry(Box::wall_normal(w), distance, p.radius[q], p.mass[q], p.velocity[q], p.omega[q], dt);
       PairForce f;
       if constexpr (UpdateHistory) {
-        f = Model::evaluate(in.table[in.param[q]], g, h);
+        f = detail::evaluate_cached<Model>(in.table[in.param[q]], g, h, in.constant[q]);
         if (f.touching) {
           bits = static_cast<std::uint8_t>(bits | bit);
         } else {
@@ -231,7 +241,7 @@ ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
         }
       } else {
         History copy = h;
-        f = Model::evaluate(in.table[in.param[q]], g, copy);
+        f = detail::evaluate_cached<Model>(in.table[in.param[q]], g, copy, in.constant[q]);
       }
       p.force[q] += f.force;
       p.torque[q] += f.torque_i;
@@ -246,17 +256,21 @@ ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box,
   return tally;
 }
 
-/// Phase (b), walls and gravity for particles [begin, end): batched where the model has a twin.
+/// Phase (b), walls and gravity for particles [begin, end): batched for a lane model.
 template <ContactLaw Model, bool UpdateHistory>
 ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs<typename Model::Params>& in,
                              typename Model::History* history, std::uint8_t* touched, const Vec3& gravity, double dt,
                              std::size_t begin, std::size_t end) noexcept {
-#if defined(DEMPACK_HAVE_SIMD_PACK)
+#if defined(DEMPACK_HAVE_AVX2_PACK)
   if constexpr (detail::batched_model<Model>) {
     if (detail::cpu_has_avx2())
       return detail::avx2::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, gravity, dt, begin,
                                                                      end);
   }
+#elif defined(DEMPACK_HAVE_PACKS)
+  if constexpr (detail::batched_model<Model>)
+    return detail::portable::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, gravity, dt,
+                                                                       begin, end);
 #endif
   return add_wall_forces_scalar<Model, UpdateHistory>(p, box, in, history, touched, gravity, dt, begin, end);
 }

@@ -9,12 +9,17 @@ namespace dempack {
 struct NoCohesion {
   static constexpr std::string_view name = "nocohesion";
   static constexpr bool adds_to_coulomb_limit = false;
-  struct Params {};
+  template <class T>
+  struct ParamsOf {};
+  using Params = ParamsOf<double>;
   static Params make(const PairProperties&, const ContactOptions&) { return {}; }
-  static double force(const Params&, const ContactGeometry&) noexcept { return 0.0; }
+  template <class T>
+  DEMPACK_LANES_INLINE static T force(const ParamsOf<T>&, const ContactGeometryOf<T>&) noexcept {
+    return T(0.0);
+  }
   static double range(const Params&, double, double) noexcept { return 0.0; }
 };
 
-static_assert(CohesionLaw<NoCohesion>);
+static_assert(check_cohesion_law<NoCohesion>() && lane_cohesion_law<NoCohesion>);
 
 }  // namespace dempack

@@ -1,6 +1,7 @@
 #pragma once
 // A sum of cohesion laws, itself a CohesionLaw: forces add, the range is the largest, names join
-// with '+'. The paper's cohesive Hertz runs use sJKR + vdW; its Hooke runs sJKR only.
+// with '+'. The paper's cohesive Hertz runs use sJKR + vdW; its Hooke runs sJKR only. The sum runs
+// batched when every part does (a part written for double only makes it scalar).
 #include <algorithm>
 #include <array>
 #include <string_view>
@@ -33,14 +34,19 @@ struct CohesionSum {
   static constexpr std::string_view name = detail::JoinNames<Laws::name...>::value;
   static constexpr bool adds_to_coulomb_limit = (Laws::adds_to_coulomb_limit || ...);
 
-  struct Params {
-    std::tuple<typename Laws::Params...> parts;
+  template <class T>
+  struct ParamsOf {
+    std::tuple<law_params_t<Laws, T>...> parts;
   };
+  using Params = ParamsOf<double>;
 
   static Params make(const PairProperties& pp, const ContactOptions& o) { return {{Laws::make(pp, o)...}}; }
 
-  static double force(const Params& p, const ContactGeometry& g) noexcept {
-    return std::apply([&](const auto&... part) { return (Laws::force(part, g) + ... + 0.0); }, p.parts);
+  /// Forces add in the order F1 + (F2 + (... + 0)).
+  template <class T>
+    requires(is_scalar_v<T> || (detail::CohesionEvaluates<Laws, T> && ...))
+  DEMPACK_LANES_INLINE static T force(const ParamsOf<T>& p, const ContactGeometryOf<T>& g) noexcept {
+    return std::apply([&](const auto&... part) { return (Laws::force(part, g) + ... + T(0.0)); }, p.parts);
   }
 
   static double range(const Params& p, double ri, double rj) noexcept {

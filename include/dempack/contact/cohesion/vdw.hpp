@@ -10,7 +10,7 @@
 //   * an outer cut-off h_max = vdw_cutoff_factor * h_min (default 100, leaving 1e-4 of the peak):
 //     zero beyond it. range() reports h_max so that the neighbour list includes it.
 // LIGGGHTS-PUBLIC has no vdW law; it is the authors' "modification" of Gran-Hertz-History.
-#include <algorithm>
+// Written once over the value type T (one contact, or a pack of them: concepts.hpp).
 #include <string_view>
 
 #include <dempack/contact/concepts.hpp>
@@ -21,41 +21,48 @@ struct VanDerWaals {
   static constexpr std::string_view name = "vdw";
   static constexpr bool adds_to_coulomb_limit = false;
 
-  struct Params {
-    double hamaker_constant;   ///< A_H, J
-    double min_separation;     ///< h_min, m
-    double cutoff_gap;         ///< h_max, m
+  template <class T>
+  struct ParamsOf {
+    T hamaker_constant;   ///< A_H, J
+    T min_separation;     ///< h_min, m
+    T cutoff_gap;         ///< h_max, m
   };
+  using Params = ParamsOf<double>;
 
   static Params make(const PairProperties& pp, const ContactOptions& o) {
     return {pp.hamaker_constant, pp.min_separation, o.vdw_cutoff_factor * pp.min_separation};
   }
 
   /// Eq. 9 at surface gap h (> 0), m; signed along n (negative = attraction), N.
-  static double pair_force_at(double hamaker, double h, double ri, double rj) noexcept {
-    const double s1 = h * (h + 2 * (ri + rj));
-    const double s2 = s1 + 4 * ri * rj;
-    const double rr = ri * rj;
+  template <class T>
+  DEMPACK_LANES_INLINE static T pair_force_at(const T& hamaker, const T& h, const T& ri, const T& rj) noexcept {
+    const T s1 = h * (h + 2 * (ri + rj));
+    const T s2 = s1 + 4 * ri * rj;
+    const T rr = ri * rj;
     return -(hamaker / 6.0) * 64.0 * rr * rr * rr * (h + ri + rj) / (s1 * s1 * s2 * s2);
   }
 
   /// Sphere-wall limit of Eq. 9 at gap h (> 0), N.
-  static double wall_force_at(double hamaker, double h, double ri) noexcept {
-    const double q = h * (h + 2 * ri);
+  template <class T>
+  DEMPACK_LANES_INLINE static T wall_force_at(const T& hamaker, const T& h, const T& ri) noexcept {
+    const T q = h * (h + 2 * ri);
     return -2.0 * hamaker * ri * ri * ri / (3.0 * q * q);
   }
 
-  static double force(const Params& p, const ContactGeometry& g) noexcept {
-    const double h = g.gap();
-    if (h > p.cutoff_gap) return 0.0;
-    const double h_eff = std::max(h, p.min_separation);
-    return g.wall ? wall_force_at(p.hamaker_constant, h_eff, g.radius_i)
-                  : pair_force_at(p.hamaker_constant, h_eff, g.radius_i, g.radius_j);
+  template <class T>
+  DEMPACK_LANES_INLINE static T force(const ParamsOf<T>& p, const ContactGeometryOf<T>& g) noexcept {
+    const T h = g.gap();
+    const auto beyond = h > p.cutoff_gap;
+    if (lanes::all(beyond)) return T(0.0);
+    const T h_eff = lanes::max(h, p.min_separation);
+    const T f = g.wall ? wall_force_at(p.hamaker_constant, h_eff, g.radius_i)
+                       : pair_force_at(p.hamaker_constant, h_eff, g.radius_i, g.radius_j);
+    return lanes::select(beyond, T(0.0), f);
   }
 
   static double range(const Params& p, double, double) noexcept { return p.cutoff_gap; }
 };
 
-static_assert(check_cohesion_law<VanDerWaals>());
+static_assert(check_cohesion_law<VanDerWaals>() && lane_cohesion_law<VanDerWaals>);
 
 }  // namespace dempack

@@ -7,7 +7,9 @@
 // The paper's printed k_n puts Y under the square root and its gamma_n has pi^2 and ln^2 e swapped
 // (formulas.md 13.3-13.4); the source forms are used here.
 // k_n is constant during a contact, so the contact lasts pi / (omega_0 sqrt(1 - beta^2)),
-// omega_0 = sqrt(k_n / m*), at any impact speed.
+// omega_0 = sqrt(k_n / m*), at any impact speed. It depends on the pair only (R*, m*): the law
+// declares it as its per-pair constant, which the force loop computes once per listed pair.
+// Written once over the value type T (one contact, or a pack of them: concepts.hpp).
 #include <cmath>
 #include <string_view>
 
@@ -18,12 +20,14 @@ namespace dempack {
 struct Hooke {
   static constexpr std::string_view name = "hooke";
 
-  struct Params {
-    double stiffness_factor;     ///< (16/15)^(4/5) Y*^(4/5) V^(2/5): k_n = factor R*^(2/5) m*^(1/5)
-    double damping_factor;       ///< -2 beta >= 0
-    double tangential_factor;    ///< damping_factor, or 0 with tangential_damping off
+  template <class T>
+  struct ParamsOf {
+    T stiffness_factor;     ///< (16/15)^(4/5) Y*^(4/5) V^(2/5): k_n = factor R*^(2/5) m*^(1/5)
+    T damping_factor;       ///< -2 beta >= 0
+    T tangential_factor;    ///< damping_factor, or 0 with tangential_damping off
     bool limit_force;
   };
+  using Params = ParamsOf<double>;
 
   static Params make(const PairProperties& pp, const ContactOptions& o) {
     const double f = std::pow(16.0 / 15.0, 0.8) * std::pow(pp.young_eff, 0.8) *
@@ -36,20 +40,31 @@ struct Hooke {
   static double stiffness(const Params& p, double r_eff, double m_eff) noexcept {
     return p.stiffness_factor * std::pow(r_eff, 0.4) * std::pow(m_eff, 0.2);
   }
+  /// The per-pair constant: k_n.
+  static double pair_constant(const Params& p, double r_eff, double m_eff) noexcept {
+    return stiffness(p, r_eff, m_eff);
+  }
 
+  /// One contact, computing k_n.
   static NormalResult evaluate(const Params& p, const ContactGeometry& g) noexcept {
-    NormalResult r;
-    r.kn = stiffness(p, g.radius_eff, g.mass_eff);
+    return evaluate<double>(p, g, stiffness(p, g.radius_eff, g.mass_eff));
+  }
+  /// `kn` = pair_constant(params, R*, m*) of each contact.
+  template <class T>
+  DEMPACK_LANES_INLINE static NormalResultOf<T> evaluate(const ParamsOf<T>& p, const ContactGeometryOf<T>& g,
+                                                         const T& kn) noexcept {
+    NormalResultOf<T> r;
+    r.kn = kn;
     r.kt = r.kn;
-    const double root = std::sqrt(g.mass_eff * r.kn);
+    const T root = lanes::sqrt(g.mass_eff * r.kn);
     r.gamma_t = p.tangential_factor * root;
     r.fn_elastic = r.kn * g.overlap;
     r.fn_damping = -p.damping_factor * root * g.v_normal;
-    if (p.limit_force && r.fn_elastic + r.fn_damping < 0) r.fn_damping = -r.fn_elastic;
+    if (p.limit_force) r.fn_damping = lanes::select(r.fn_elastic + r.fn_damping < 0.0, -r.fn_elastic, r.fn_damping);
     return r;
   }
 };
 
-static_assert(NormalLaw<Hooke>);
+static_assert(check_normal_law<Hooke>() && lane_normal_law<Hooke>);
 
 }  // namespace dempack

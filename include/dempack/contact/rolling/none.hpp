@@ -8,14 +8,20 @@ namespace dempack {
 
 struct NoRolling {
   static constexpr std::string_view name = "norolling";
-  struct Params {};
+  template <class T>
+  struct ParamsOf {};
+  using Params = ParamsOf<double>;
+  template <class T>
+  using StateOf = NoState;
   using State = NoState;
   static Params make(const PairProperties&, const ContactOptions&) { return {}; }
-  static Vec3 torque(const Params&, const ContactGeometry&, const NormalResult&, State&) noexcept {
-    return Vec3::Zero();
+  template <class T>
+  DEMPACK_LANES_INLINE static vec3_t<T> torque(const ParamsOf<T>&, const ContactGeometryOf<T>&,
+                                               const NormalResultOf<T>&, NoState&) noexcept {
+    return vec3_t<T>::Zero();
   }
 };
 
-static_assert(RollingLaw<NoRolling>);
+static_assert(check_rolling_law<NoRolling>() && lane_rolling_law<NoRolling>);
 
 }  // namespace dempack

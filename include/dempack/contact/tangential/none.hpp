@@ -9,14 +9,20 @@ namespace dempack {
 /// Frictionless contacts.
 struct NoTangential {
   static constexpr std::string_view name = "notangential";
-  struct Params {};
+  template <class T>
+  struct ParamsOf {};
+  using Params = ParamsOf<double>;
+  template <class T>
+  using StateOf = NoState;
   using State = NoState;
   static Params make(const PairProperties&, const ContactOptions&) { return {}; }
-  static Vec3 evaluate(const Params&, const ContactGeometry&, const NormalResult&, double, State&) noexcept {
-    return Vec3::Zero();
+  template <class T>
+  DEMPACK_LANES_INLINE static vec3_t<T> evaluate(const ParamsOf<T>&, const ContactGeometryOf<T>&,
+                                                 const NormalResultOf<T>&, const T&, NoState&) noexcept {
+    return vec3_t<T>::Zero();
   }
 };
 
-static_assert(TangentialLaw<NoTangential>);
+static_assert(check_tangential_law<NoTangential>() && lane_tangential_law<NoTangential>);
 
 }  // namespace dempack
