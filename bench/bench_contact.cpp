@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <omp.h>
 #endif
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/force_loop.hpp>
 #include <dempack/solver/simulation.hpp>
 

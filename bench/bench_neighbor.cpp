@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/neighbor/cell_grid.hpp>
 #include <dempack/neighbor/verlet_list.hpp>
 #include <dempack/solver/simulation.hpp>

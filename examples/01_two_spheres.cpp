@@ -12,7 +12,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/core/pair_properties.hpp>
 #include <dempack/solver/simulation.hpp>
 

@@ -11,7 +11,7 @@
 
 #include <dempack/analysis/from_simulation.hpp>
 #include <dempack/analysis/report.hpp>
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/setup/insertion.hpp>
 #include <dempack/setup/size_distribution.hpp>
 #include <dempack/solver/simulation.hpp>

@@ -3,8 +3,9 @@
 // neighbour rebuilds, seconds per phase and a checksum of the final state (so that two runs, say
 // with 1 and 2 threads, can be compared bit for bit).
 //
-//   dempack bench [--state dense|dilute|FILE] [--box xlo xhi ylo yhi zlo zhi] [--model hertz|hooke]
-//                 [--cohesion none|sjkr|vdw|sjkr+vdw] [--threads N] [--steps N] [--dt S] [--skin M]
+//   dempack bench [--state dense|dilute|FILE] [--box xlo xhi ylo yhi zlo zhi] [--model NORMAL]
+//                 [--cohesion COHESION] [--threads N] [--steps N] [--dt S] [--skin M]
+// (NORMAL and COHESION: the names of the model table, contact/models.hpp)
 //   dempack bench --make-dense-bed FILE [--seed N]
 //   dempack bench ... [--velocities FILE] [--set material.KEY=V | model.KEY=V]... [--dump FILE [--dump-every N]]
 //   dempack bench --write-start FILE [--set section.key=V]...
@@ -41,15 +42,17 @@ namespace {
 void bench_help() {
   std::cout << "usage: dempack bench [flags]        times the solver; prints one JSON object\n"
                "  --state dense|dilute|FILE   the bed (default dense: data/dense_bed_4500.txt, the paper's\n"
-               "                              4500 x 75 um settled; with --model hooke the same case\n"
-               "                              settled under Hooke, data/dense_bed_4500_hooke.txt;\n"
+               "                              4500 x 75 um settled under Hertz; with another --model NAME\n"
+               "                              the same case settled under that law,\n"
+               "                              data/dense_bed_4500_NAME.txt (there: hooke);\n"
                "                              dilute: its contact-free start at\n"
                "                              porosity 0.75; FILE: one sphere per line, `x y z r` or\n"
                "                              `id x y z r` in m, '#' comments). Every sphere starts at rest\n"
                "                              with empty contact history.\n"
                "  --box XLO XHI YLO YHI ZLO ZHI   the walls for a FILE (else its `# box ...` line)\n"
-               "  --model hertz|hooke         normal law (default hertz); tangential history and CDT rolling\n"
-               "  --cohesion none|sjkr|vdw|sjkr+vdw   (default none)\n"
+               "  --model NAME                normal law (default hertz): " << join_names(normal_model_names, "|") << ";\n"
+               "                              tangential history and CDT rolling\n"
+               "  --cohesion NAME             cohesion law (default none): " << join_names(cohesion_names, "|") << "\n"
                "  --threads N                 OpenMP threads (default: OMP_NUM_THREADS or all cores)\n"
                "  --steps N                   steps to time (default 20000)\n"
                "  --dt S                      time step, s (default 1e-8)\n"
@@ -57,7 +60,7 @@ void bench_help() {
                "  --seed N                    seed of the dilute placement (default 1)\n"
                "  --make-dense-bed FILE       settle the dilute paper case (softened stiffness, larger dt,\n"
                "                              then stiffened to Table 1 iron) and write it to FILE;\n"
-               "                              --model hooke settles it under Hooke instead of Hertz\n"
+               "                              under the --model law (default hertz; no cohesion)\n"
                "  --velocities FILE           initial velocities and spins of a FILE bed: `id vx vy vz wx wy wz`\n"
                "                              per line (m/s, rad/s; ids as in the bed; '#' comments); spheres\n"
                "                              not listed start at rest\n"
@@ -237,10 +240,14 @@ int run_bench(const std::vector<std::string>& argv) {
                           "--dump", "--dump-every"})
       if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --make-dense-bed");
     const std::string law = a.text("--model", "hertz");
-    if (law != "hertz" && law != "hooke") throw InputError("--model", law, "unknown name (hertz or hooke)");
+    // The bed settles under the normal law alone (the table's row `law`, "none").
+    const AnyModel settling = select_model(law, "none", "--model", "--cohesion");
     const auto start = std::chrono::steady_clock::now();
-    const bench::Bed bed = law == "hooke" ? bench::make_dense_bed<HookeModel>(static_cast<std::uint64_t>(seed), std::cerr)
-                                          : bench::make_dense_bed<HertzModel>(static_cast<std::uint64_t>(seed), std::cerr);
+    const bench::Bed bed = std::visit(
+        [&](auto tag) {
+          return bench::make_dense_bed<typename decltype(tag)::type>(static_cast<std::uint64_t>(seed), std::cerr);
+        },
+        settling);
     bench::write_bed(file, bed,
                      "dense bed: the paper's case (4500 x 75 um Table 1 iron, 6 x 6 mm box) settled under " + law +
                          " by `dempack bench --make-dense-bed FILE --model " + law + "` (seed " + std::to_string(seed) +
@@ -275,12 +282,7 @@ int run_bench(const std::vector<std::string>& argv) {
       throw InputError("--box", "(given)", "each upper bound must exceed its lower bound");
     if (state == "dense" || state == "dilute") throw InputError("--box", "(given)", "only used with --state FILE");
   }
-  AnyModel chosen;
-  try {
-    chosen = select_model(model, cohesion);
-  } catch (const InputError& e) {
-    throw InputError(e.field() == "model" ? "--model" : "--cohesion", e.value(), "unknown name");
-  }
+  const AnyModel chosen = select_model(model, cohesion, "--model", "--cohesion");
 
   const Material iron = scenario.material;   // Table 1 iron unless --set material.* changed it
   iron.validate("--set material");
@@ -300,7 +302,7 @@ int run_bench(const std::vector<std::string>& argv) {
     bed = bench::dilute_bed(iron, static_cast<std::uint64_t>(seed));
   } else if (state == "dense") {
     // The bed settled under the chosen normal law (see bench_beds.hpp).
-    const std::string name = model == "hooke" ? "dense_bed_4500_hooke.txt" : "dense_bed_4500.txt";
+    const std::string name = bench::dense_bed_name(model);
     const auto found = bench::find_dense_bed(name);
     if (!found)
       throw InputError("--state", "dense",

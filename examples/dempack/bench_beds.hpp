@@ -19,9 +19,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/core/error.hpp>
 #include <dempack/core/material.hpp>
 #include <dempack/core/particle_system.hpp>
@@ -170,6 +171,12 @@ inline std::optional<std::filesystem::path> find_dense_bed(const std::string& na
   for (const auto& d : dirs)
     if (std::filesystem::is_regular_file(d / name, ec)) return std::filesystem::weakly_canonical(d / name, ec);
   return std::nullopt;
+}
+
+/// The file name of the saved dense bed settled under normal law `normal` (a name of the model
+/// table): dense_bed_4500.txt for hertz, dense_bed_4500_<normal>.txt for any other.
+inline std::string dense_bed_name(std::string_view normal) {
+  return normal == "hertz" ? std::string("dense_bed_4500.txt") : "dense_bed_4500_" + std::string(normal) + ".txt";
 }
 
 /// Mean speed (m/s).

@@ -18,8 +18,8 @@ namespace {
 
 void collide_help() {
   std::cout << "usage: dempack collide [flags]   (defaults: Table 1 iron, R = 75e-6 m, 0.1 m/s, dt = 1e-9 s)\n"
-               "  --model hertz|hooke          normal law (default hertz)\n"
-               "  --cohesion none|sjkr|vdw|sjkr+vdw   (default none)\n"
+               "  --model NAME                 normal law (default hertz): " << join_names(normal_model_names, "|") << "\n"
+               "  --cohesion NAME              cohesion law (default none): " << join_names(cohesion_names, "|") << "\n"
                "  --radius R                   sphere radius, m\n"
                "  --speed V                    relative approach speed, m/s (each sphere moves at V/2;\n"
                "                               against the wall the sphere moves at V)\n"
@@ -85,12 +85,7 @@ int run_collide(const std::vector<std::string>& argv) {
   require(m.cohesion_energy_density >= 0, "--cohesion-energy-density", m.cohesion_energy_density, "must be >= 0");
   require(m.hamaker_constant >= 0, "--hamaker", m.hamaker_constant, "must be >= 0");
   require(m.min_separation > 0, "--min-separation", m.min_separation, "must be > 0");
-  AnyModel chosen;
-  try {
-    chosen = select_model(model, cohesion);
-  } catch (const InputError& e) {
-    throw InputError(e.field() == "model" ? "--model" : "--cohesion", e.value(), "unknown name");
-  }
+  const AnyModel chosen = select_model(model, cohesion, "--model", "--cohesion");
 
   std::string model_name;
   const ImpactResult r = std::visit(

@@ -554,7 +554,7 @@ int run_pack(const std::vector<std::string>& argv) {
     return 0;
   }
   const Scenario& s = req.scenario;
-  const AnyModel model = select_model(s.model.normal, s.model.cohesion);
+  const AnyModel model = select_model(s.model.normal, s.model.cohesion, "model.normal", "model.cohesion");
   // Everything that can be refused is refused here, before the first step or the first file.
   Insertion start = initial_state(s);
   const TimeStepReport ts = time_step_report(s, start);

@@ -17,6 +17,7 @@
 #include <dempack/contact/contact_model.hpp>
 #include <dempack/contact/dispatch.hpp>
 #include <dempack/contact/geometry.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/contact/normal/hertz.hpp>
 #include <dempack/contact/normal/hooke.hpp>
 #include <dempack/contact/options.hpp>

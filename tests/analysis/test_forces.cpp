@@ -9,7 +9,7 @@
 #include <dempack/analysis/forces.hpp>
 #include <dempack/analysis/from_simulation.hpp>
 #include <dempack/analysis/report.hpp>
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/simulation.hpp>
 
 using namespace dempack;

@@ -126,6 +126,21 @@ TEST_CASE("collide --model hooke --cohesion sjkr runs the chosen model and names
   CHECK(rel(number(outputs_of(r.out), "contact_duration"), 4.95e-7) < 2e-3);
 }
 
+TEST_CASE("collide's --help and its refusal of an unknown law list the names of the model table") {
+  const Run help = collide({"--help"});
+  REQUIRE(help.status == 0);
+  CHECK(help.out.find("(default hertz): hertz|hooke\n") != std::string::npos);
+  CHECK(help.out.find("(default none): none|sjkr|vdw|sjkr+vdw\n") != std::string::npos);
+  const Run bad_model = collide({"--model", "jkr"});
+  CHECK(bad_model.status == 2);
+  CHECK(bad_model.err.find("--model = jkr") != std::string::npos);
+  CHECK(bad_model.err.find("valid: hertz, hooke") != std::string::npos);
+  const Run bad_cohesion = collide({"--cohesion", "glue"});
+  CHECK(bad_cohesion.status == 2);
+  CHECK(bad_cohesion.err.find("--cohesion = glue") != std::string::npos);
+  CHECK(bad_cohesion.err.find("valid: none, sjkr, vdw, sjkr+vdw") != std::string::npos);
+}
+
 TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in the message, nothing on stdout") {
   struct Bad {
     std::vector<std::string> args;

@@ -9,7 +9,7 @@
 #include <dempack/contact/cohesion/sjkr.hpp>
 #include <dempack/contact/cohesion/sum.hpp>
 #include <dempack/contact/cohesion/vdw.hpp>
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/contact/normal/hertz.hpp>
 #include <dempack/contact/normal/hooke.hpp>
 #include <dempack/contact/rolling/cdt.hpp>

@@ -8,7 +8,7 @@
 #include <dempack/contact/cohesion/sjkr.hpp>
 #include <dempack/contact/cohesion/sum.hpp>
 #include <dempack/contact/cohesion/vdw.hpp>
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 
 #include "contact/theory.hpp"
 

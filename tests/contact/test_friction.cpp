@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/simulation.hpp>
 
 #include "contact/theory.hpp"

@@ -1,7 +1,7 @@
 // Binary impacts with the Hertz law, integrated by the solver (run_impact), against impact theory.
 #include <doctest/doctest.h>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/impact.hpp>
 
 #include "contact/theory.hpp"

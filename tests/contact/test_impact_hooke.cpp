@@ -2,7 +2,7 @@
 // oscillator: restitution and contact duration do not depend on the impact speed.
 #include <doctest/doctest.h>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/impact.hpp>
 
 #include "contact/theory.hpp"

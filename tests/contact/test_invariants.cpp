@@ -1,29 +1,23 @@
-// Mechanical invariants that every law combination of dispatch.hpp must keep, whatever its
-// coefficients: Newton's third law, the balance of moments (so that total angular momentum is
-// conserved), and objectivity (the force does not depend on the orientation of the frame).
+// Mechanical invariants that every model of the model table (contact/models.hpp) must keep,
+// whatever its coefficients: Newton's third law, the balance of moments (so that total angular
+// momentum is conserved), and objectivity (the force does not depend on the orientation of the
+// frame).
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <random>
 #include <tuple>
-#include <variant>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/simulation.hpp>
 
 using namespace dempack;
 
 namespace {
 
-template <class V>
-struct ModelsOf;
-template <class... M>
-struct ModelsOf<std::variant<ModelTag<M>...>> {
-  using type = std::tuple<M...>;
-};
-/// Every model type that dispatch.hpp can select, as a type list for TEST_CASE_TEMPLATE_APPLY.
-using AllModels = ModelsOf<AnyModel>::type;
+/// Every model of the model table (contact/models.hpp), as a type list for TEST_CASE_TEMPLATE_APPLY.
+using AllModels = ModelTable::Apply<std::tuple>;
 
 /// Table 1 iron with cohesion and rolling resistance made large enough to matter in every term.
 Material strong_material() {

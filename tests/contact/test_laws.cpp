@@ -2,6 +2,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <variant>
 
 #include <dempack/contact/dispatch.hpp>
 #include <dempack/contact/tangential/none.hpp>
@@ -198,8 +203,47 @@ TEST_CASE("Model names join the law names, and select_model rejects unknown name
   CHECK_THROWS_AS(select_model("hertz", "jkr"), InputError);
   try {
     select_model("hertz", "jkr");
+    FAIL("no throw");
   } catch (const InputError& e) {
     CHECK(e.field() == "cohesion");
     CHECK(e.value() == "jkr");
+    CHECK(std::string(e.what()).find("valid: none, sjkr, vdw, sjkr+vdw") != std::string::npos);
   }
+  try {
+    select_model("hertzz", "none", "model.normal", "model.cohesion");
+    FAIL("no throw");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "model.normal");
+    CHECK(e.value() == "hertzz");
+    CHECK(std::string(e.what()).find("valid: hertz, hooke") != std::string::npos);
+  }
+}
+
+TEST_CASE("the model table generates the names, the variant and select_model") {
+  // The names: distinct, in table order.
+  CHECK(normal_model_names.size() == 2);
+  CHECK(normal_model_names[0] == "hertz");
+  CHECK(normal_model_names[1] == "hooke");
+  CHECK(join_names(cohesion_names) == "none, sjkr, vdw, sjkr+vdw");
+  CHECK(join_names(normal_model_names, "|") == "hertz|hooke");
+  static_assert(std::variant_size_v<AnyModel> == ModelTable::size);
+  static_assert(std::is_same_v<ModelTable::Apply<std::tuple>,
+                               std::tuple<HertzModel, HertzSjkrModel, HertzVdwModel, HertzSjkrVdwModel, HookeModel,
+                                          HookeSjkrModel, HookeVdwModel, HookeSjkrVdwModel>>);
+  // Every row is selectable by its names, gives its own model, and its laws carry the row's normal
+  // name (the cohesion names are the program's: "none" is NoCohesion, whose law name differs).
+  std::size_t rows = 0;
+  for_each_model([&]<class M>(std::string_view normal, std::string_view cohesion) {
+    CAPTURE(normal);
+    CAPTURE(cohesion);
+    ++rows;
+    CHECK(std::holds_alternative<ModelTag<M>>(select_model(normal, cohesion)));
+    CHECK(model_row(normal, cohesion) == rows - 1);
+    CHECK(M::Normal::name == normal);
+    CHECK_NOTHROW(check_model_names(normal, cohesion));
+  });
+  CHECK(rows == ModelTable::size);
+  CHECK(cohesion_names_for("hooke").size() == 4);
+  CHECK(cohesion_names_for("jkr").empty());
+  CHECK_FALSE(model_row("hertz", "jkr"));
 }

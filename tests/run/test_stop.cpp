@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/progress.hpp>
 #include <dempack/solver/simulation.hpp>
 #include <dempack/solver/stop.hpp>

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/solver/simulation.hpp>
 
 #include "solver/beds.hpp"

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/contact/rolling/none.hpp>
 #include <dempack/contact/tangential/none.hpp>
 #include <dempack/solver/simulation.hpp>

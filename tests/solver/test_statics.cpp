@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/core/error.hpp>
 #include <dempack/solver/simulation.hpp>
 

@@ -1,83 +1,134 @@
 #pragma once
-// The single run-time name table. The programs pick a model by name once, at start-up; the solver
-// is then instantiated for that type. Only the combinations the paper's study uses are
-// instantiated (all with history tangential and CDT rolling):
-//   hertz x {none, sjkr+vdw}   hooke x {none, sjkr}
-// plus hertz+sjkr, hertz+vdw and hooke+sjkr+vdw so that each law can be run alone.
+// Run-time choice of a contact model by name, generated from the model table of
+// contact/models.hpp. The programs pick a model by name once, at start-up (select_model); the
+// solver is then instantiated for that type (std::visit on the AnyModel it returns). Nothing here
+// names a law: a row added to ModelTable is selectable, listed in every error message and help
+// text, and accepted by scenario validation without a change to this file.
 #include <array>
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
-#include <dempack/contact/cohesion/none.hpp>
-#include <dempack/contact/cohesion/sjkr.hpp>
-#include <dempack/contact/cohesion/sum.hpp>
-#include <dempack/contact/cohesion/vdw.hpp>
-#include <dempack/contact/contact_model.hpp>
-#include <dempack/contact/normal/hertz.hpp>
-#include <dempack/contact/normal/hooke.hpp>
-#include <dempack/contact/rolling/cdt.hpp>
-#include <dempack/contact/tangential/history.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/core/error.hpp>
 
 namespace dempack {
 
-using SjkrVdw = CohesionSum<SimplifiedJkr, VanDerWaals>;
-
-using HertzModel = ContactModel<Hertz, TangentialHistory, NoCohesion, RollingCdt>;
-using HertzSjkrModel = ContactModel<Hertz, TangentialHistory, SimplifiedJkr, RollingCdt>;
-using HertzVdwModel = ContactModel<Hertz, TangentialHistory, VanDerWaals, RollingCdt>;
-using HertzSjkrVdwModel = ContactModel<Hertz, TangentialHistory, SjkrVdw, RollingCdt>;
-using HookeModel = ContactModel<Hooke, TangentialHistory, NoCohesion, RollingCdt>;
-using HookeSjkrModel = ContactModel<Hooke, TangentialHistory, SimplifiedJkr, RollingCdt>;
-using HookeVdwModel = ContactModel<Hooke, TangentialHistory, VanDerWaals, RollingCdt>;
-using HookeSjkrVdwModel = ContactModel<Hooke, TangentialHistory, SjkrVdw, RollingCdt>;
-
+/// The model type M as a value (an alternative of AnyModel).
 template <class M>
 struct ModelTag {
   using type = M;
 };
 
-using AnyModel = std::variant<ModelTag<HertzModel>, ModelTag<HertzSjkrModel>, ModelTag<HertzVdwModel>,
-                              ModelTag<HertzSjkrVdwModel>, ModelTag<HookeModel>, ModelTag<HookeSjkrModel>,
-                              ModelTag<HookeVdwModel>, ModelTag<HookeSjkrVdwModel>>;
+namespace detail {
 
-inline constexpr std::array<std::string_view, 2> normal_model_names = {"hertz", "hooke"};
-inline constexpr std::array<std::string_view, 4> cohesion_names = {"none", "sjkr", "vdw", "sjkr+vdw"};
+template <class... M>
+using ModelTagVariant = std::variant<ModelTag<M>...>;
 
-/// Throws InputError naming the field when a name is unknown, listing the valid names.
-inline AnyModel select_model(std::string_view normal, std::string_view cohesion) {
-  const auto join = [](const auto& names) {
-    std::string s;
-    for (auto n : names) s.append(s.empty() ? "" : ", ").append(n);
-    return s;
-  };
-  int c = -1;
-  for (int k = 0; k < 4; ++k)
-    if (cohesion == cohesion_names[k]) c = k;
-  if (c < 0) throw InputError("cohesion", cohesion, "unknown cohesion law; valid: " + join(cohesion_names));
-  if (normal == "hertz") {
-    switch (c) {
-      case 0: return ModelTag<HertzModel>{};
-      case 1: return ModelTag<HertzSjkrModel>{};
-      case 2: return ModelTag<HertzVdwModel>{};
-      default: return ModelTag<HertzSjkrVdwModel>{};
-    }
+template <class Table>
+struct TableNames;
+template <class... Rows>
+struct TableNames<ModelRows<Rows...>> {
+  static constexpr std::array<std::string_view, sizeof...(Rows)> normal{Rows::normal...};
+  static constexpr std::array<std::string_view, sizeof...(Rows)> cohesion{Rows::cohesion...};
+};
+
+template <std::size_t N>
+constexpr std::size_t count_distinct(const std::array<std::string_view, N>& a) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < N; ++k) {
+    bool first = true;
+    for (std::size_t j = 0; j < k; ++j) first = first && a[j] != a[k];
+    n += first ? 1 : 0;
   }
-  if (normal == "hooke") {
-    switch (c) {
-      case 0: return ModelTag<HookeModel>{};
-      case 1: return ModelTag<HookeSjkrModel>{};
-      case 2: return ModelTag<HookeVdwModel>{};
-      default: return ModelTag<HookeSjkrVdwModel>{};
-    }
-  }
-  throw InputError("model", normal, "unknown normal model; valid: " + join(normal_model_names));
+  return n;
 }
 
-}  // namespace dempack
+/// The distinct names of `a` in order of first appearance.
+template <std::size_t K, std::size_t N>
+constexpr std::array<std::string_view, K> distinct_names(const std::array<std::string_view, N>& a) {
+  std::array<std::string_view, K> out{};
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < N; ++k) {
+    bool first = true;
+    for (std::size_t j = 0; j < k; ++j) first = first && a[j] != a[k];
+    if (first) out[n++] = a[k];
+  }
+  return out;
+}
 
-namespace dempack {
-static_assert(ContactLaw<HertzModel> && ContactLaw<HertzSjkrVdwModel> && ContactLaw<HookeModel> &&
-              ContactLaw<HookeSjkrModel>);
+using ModelTableNames = TableNames<ModelTable>;
+
+}  // namespace detail
+
+/// One alternative per row of ModelTable, in row order.
+using AnyModel = ModelTable::Apply<detail::ModelTagVariant>;
+
+/// The normal law names of ModelTable ("hertz", "hooke"), in table order.
+inline constexpr auto normal_model_names = detail::distinct_names<detail::count_distinct(
+    detail::ModelTableNames::normal)>(detail::ModelTableNames::normal);
+/// The cohesion law names of ModelTable ("none", "sjkr", "vdw", "sjkr+vdw"), in table order.
+inline constexpr auto cohesion_names = detail::distinct_names<detail::count_distinct(
+    detail::ModelTableNames::cohesion)>(detail::ModelTableNames::cohesion);
+
+/// "a, b, c" (or with another separator: "a|b|c" for a usage line).
+template <class Names>
+std::string join_names(const Names& names, std::string_view separator = ", ") {
+  std::string s;
+  for (std::string_view n : names) {
+    if (!s.empty()) s.append(separator);
+    s.append(n);
+  }
+  return s;
+}
+
+/// The cohesion names ModelTable lists with normal law `normal`, in table order.
+inline std::vector<std::string_view> cohesion_names_for(std::string_view normal) {
+  std::vector<std::string_view> out;
+  for (std::size_t k = 0; k < ModelTable::size; ++k)
+    if (detail::ModelTableNames::normal[k] == normal) out.push_back(detail::ModelTableNames::cohesion[k]);
+  return out;
+}
+
+/// The row of ModelTable for these names, if there is one.
+inline std::optional<std::size_t> model_row(std::string_view normal, std::string_view cohesion) noexcept {
+  for (std::size_t k = 0; k < ModelTable::size; ++k)
+    if (detail::ModelTableNames::normal[k] == normal && detail::ModelTableNames::cohesion[k] == cohesion) return k;
+  return std::nullopt;
+}
+
+/// Throws InputError unless ModelTable has a row (normal, cohesion). The error names the field
+/// (`normal_field` for an unknown normal name, checked first; `cohesion_field` for an unknown
+/// cohesion name or a combination the table does not list), the value, and the valid names.
+inline void check_model_names(std::string_view normal, std::string_view cohesion,
+                              std::string_view normal_field = "model", std::string_view cohesion_field = "cohesion") {
+  bool known_cohesion = false, known_normal = false;
+  for (std::string_view n : cohesion_names) known_cohesion = known_cohesion || n == cohesion;
+  for (std::string_view n : normal_model_names) known_normal = known_normal || n == normal;
+  if (!known_normal)
+    throw InputError(normal_field, normal, "unknown normal model; valid: " + join_names(normal_model_names));
+  if (!known_cohesion)
+    throw InputError(cohesion_field, cohesion, "unknown cohesion law; valid: " + join_names(cohesion_names));
+  if (!model_row(normal, cohesion))
+    throw InputError(cohesion_field, cohesion,
+                     "not available with normal model " + std::string(normal) +
+                         "; valid with it: " + join_names(cohesion_names_for(normal)));
+}
+
+/// The model of row (normal, cohesion) of ModelTable. Throws InputError as check_model_names does.
+inline AnyModel select_model(std::string_view normal, std::string_view cohesion,
+                             std::string_view normal_field = "model", std::string_view cohesion_field = "cohesion") {
+  check_model_names(normal, cohesion, normal_field, cohesion_field);
+  const std::size_t row = *model_row(normal, cohesion);
+  AnyModel out;
+  std::size_t k = 0;
+  for_each_model([&]<class M>(std::string_view, std::string_view) {
+    if (k++ == row) out = ModelTag<M>{};
+  });
+  return out;
+}
+
 }  // namespace dempack

@@ -43,10 +43,10 @@ struct ParticleSettings : SizeDistribution {
   std::uint64_t seed = 1;    ///< 0 .. 2^63 - 1 (a TOML integer)
 };
 
-/// [model]: the contact model by name (contact/dispatch.hpp) and its switches (ContactOptions).
+/// [model]: the contact model by name (a row of ModelTable, contact/models.hpp) and its switches (ContactOptions).
 struct ModelSettings {
-  std::string normal = "hertz";        ///< hertz | hooke
-  std::string cohesion = "sjkr+vdw";   ///< none | sjkr | vdw | sjkr+vdw
+  std::string normal = "hertz";        ///< a normal name of ModelTable (normal_model_names)
+  std::string cohesion = "sjkr+vdw";   ///< a cohesion name of ModelTable (cohesion_names)
   bool limit_force = false;
   bool tangential_damping = true;
   bool keep_history_until_rebuild = false;
@@ -206,20 +206,8 @@ struct Scenario {
   }
 
   void validate_model() const {
-    const auto known = [](const auto& names, std::string_view v) {
-      for (auto n : names)
-        if (n == v) return true;
-      return false;
-    };
-    const auto list = [](const auto& names) {
-      std::string s;
-      for (auto n : names) s.append(s.empty() ? "" : ", ").append(n);
-      return s;
-    };
-    if (!known(normal_model_names, model.normal))
-      throw InputError("model.normal", model.normal, "unknown normal model; valid: " + list(normal_model_names));
-    if (!known(cohesion_names, model.cohesion))
-      throw InputError("model.cohesion", model.cohesion, "unknown cohesion law; valid: " + list(cohesion_names));
+    // The names and their combinations come from the model table (contact/models.hpp).
+    check_model_names(model.normal, model.cohesion, "model.normal", "model.cohesion");
     require(model.vdw_cutoff_factor > 1 && std::isfinite(model.vdw_cutoff_factor), "model.vdw_cutoff_factor",
             model.vdw_cutoff_factor, "must be > 1 (h_max = factor h_min)");
   }
@@ -311,8 +299,8 @@ void visit_scenario_fields(S& s, F&& f) {
   visit_material_fields("material", s.material, f);
   visit_material_fields("wall_material", s.wall_material, f);
   auto& m = s.model;
-  f("model", "normal", m.normal, "hertz | hooke");
-  f("model", "cohesion", m.cohesion, "none | sjkr | vdw | sjkr+vdw");
+  f("model", "normal", m.normal, dempack::join_names(normal_model_names, " | "));
+  f("model", "cohesion", m.cohesion, dempack::join_names(cohesion_names, " | "));
   f("model", "limit_force", m.limit_force, "LIGGGHTS limitForce");
   f("model", "tangential_damping", m.tangential_damping, "");
   f("model", "keep_history_until_rebuild", m.keep_history_until_rebuild, "LIGGGHTS 3.8 behaviour");
