@@ -1,11 +1,11 @@
 #pragma once
 // The beds `dempack bench` (and bench/bench_*.cpp) time the solver on: the paper's case (Tayeb et
 // al. 2015: 4500 monosized 75 um iron spheres in a 6 mm x 6 mm box of six walls).
-//   dilute: the contact-free start at porosity 0.75, placed at random (seeded, portable);
+//   dilute: the contact-free start at porosity 0.75, placed at random (seeded, portable) by the
+//           library's placement (setup/placement.hpp);
 //   dense:  that bed settled under gravity and saved as text (data/dense_bed_4500.txt), made by
 //           `dempack bench --make-dense-bed FILE` with make_dense_bed() below.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -27,6 +27,7 @@
 #include <dempack/core/material.hpp>
 #include <dempack/core/particle_system.hpp>
 #include <dempack/io/packing_reader.hpp>
+#include <dempack/setup/placement.hpp>
 #include <dempack/setup/random.hpp>
 #include <dempack/solver/simulation.hpp>
 #include <dempack/walls/box.hpp>
@@ -54,37 +55,19 @@ struct Bed {
   Box box;
 };
 
-/// Contact-free random placement of the paper's case (random sequential addition with a bucket
-/// grid), at rest, ids 0..N-1 in placement order. Same seed, same bed, on every platform.
+/// Contact-free random placement of the paper's case (place_spheres, setup/placement.hpp, with the
+/// case's gap fraction, drawing from Rng(seed)), at rest, ids 0..N-1. Same seed, same bed, on
+/// every platform.
 inline Bed dilute_bed(const Material& m, std::uint64_t seed = 1, const PaperCase& c = {}) {
   Bed bed{ParticleSystem{}, c.box()};
-  const double r = c.radius, gap = c.gap_fraction * 2 * r;
-  const double reach = 2 * r + gap;
+  const std::vector<double> radii(c.count, c.radius);
+  PlacementSpec spec;
+  spec.gap_fraction = c.gap_fraction;
+  spec.order = PlacementOrder::as_given;
   Rng rng(seed);
-  std::map<std::array<long, 3>, std::vector<std::size_t>> buckets;
-  const auto key = [&](const Vec3& x) {
-    return std::array<long, 3>{static_cast<long>(std::floor(x.x() / reach)), static_cast<long>(std::floor(x.y() / reach)),
-                               static_cast<long>(std::floor(x.z() / reach))};
-  };
-  const Vec3 lo = bed.box.lo + Vec3::Constant(r + gap), hi = bed.box.hi - Vec3::Constant(r + gap);
-  std::size_t attempts = 0;
-  while (bed.particles.size() < c.count) {
-    if (++attempts > 1000 * c.count) throw std::runtime_error("dilute bed: could not place every sphere");
-    const Vec3 x(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z()));
-    const auto k = key(x);
-    bool free = true;
-    for (long dx = -1; dx <= 1 && free; ++dx)
-      for (long dy = -1; dy <= 1 && free; ++dy)
-        for (long dz = -1; dz <= 1 && free; ++dz) {
-          const auto it = buckets.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it == buckets.end()) continue;
-          for (std::size_t q : it->second)
-            if ((bed.particles.position[q] - x).norm() < reach) free = false;
-        }
-    if (!free) continue;
-    buckets[k].push_back(bed.particles.size());
-    bed.particles.add(x, r, m);
-  }
+  const Placement placed = place_spheres(radii, bed.box, rng, spec);
+  if (!placed.complete()) throw std::runtime_error("dilute bed: could not place every sphere");
+  for (std::size_t k = 0; k < radii.size(); ++k) bed.particles.add(placed.position[k], radii[k], m);
   return bed;
 }
 

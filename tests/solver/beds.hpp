@@ -1,21 +1,21 @@
 #pragma once
-// Small particle beds for the neighbour and solver tests: seeded, portable (an integer generator,
-// no std:: distributions), contact-free by construction.
+// Small particle beds for the neighbour and solver tests: seeded, portable (dempack's Rng, no std::
+// distributions), contact-free by construction (the library's placement, setup/placement.hpp).
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <map>
+#include <stdexcept>
 #include <vector>
 
 #include <dempack/core/material.hpp>
 #include <dempack/core/particle_system.hpp>
+#include <dempack/setup/placement.hpp>
+#include <dempack/setup/random.hpp>
 #include <dempack/walls/box.hpp>
 
 namespace dempack::test {
 
-/// SplitMix64: a tiny portable generator.
+/// SplitMix64: a tiny portable generator (for tests that draw their own numbers).
 struct TestRng {
   std::uint64_t state;
   std::uint64_t next() {
@@ -35,41 +35,30 @@ struct BedSpec {
   double r_max = 90e-6;        ///< m (ratio 3, as the paper's Gaussian spans)
   double speed = 0.0;          ///< each velocity component uniform in [-speed, speed], m/s
   double spin = 0.0;           ///< each angular velocity component uniform in [-spin, spin], rad/s
-  double gap = 0.01;           ///< minimum surface gap, fraction of the sum of radii
+  double gap = 0.01;           ///< minimum surface gap, fraction of the smaller diameter (walls: of the diameter)
   std::uint64_t seed = 1;
 };
 
-/// Random sequential placement in `box` (a bucket grid keeps it O(N)), ids 0..N-1 in placement
-/// order. The box must be roomy (solid fraction well below 0.3).
+/// The library's placement (place_spheres, setup/placement.hpp, largest first as insertion does)
+/// of `count` radii uniform in [r_min, r_max] in `box`; ids 0..N-1 in draw order; then velocities
+/// and spins. Radii, positions and velocities come from three streams of Rng(seed). The box must be
+/// roomy (solid fraction below about 0.3).
 inline ParticleSystem random_bed(const BedSpec& s, const Box& box, const Material& m) {
-  TestRng rng{s.seed};
+  Rng radius_rng(s.seed, 1), place_rng(s.seed, 2), motion_rng(s.seed, 3);
+  std::vector<double> radii(static_cast<std::size_t>(s.count));
+  for (double& r : radii) r = radius_rng.uniform(s.r_min, s.r_max);
+  PlacementSpec spec;
+  spec.gap_fraction = s.gap;
+  spec.max_attempts = 100000;
+  spec.order = PlacementOrder::largest_first;
+  const Placement placed = place_spheres(radii, box, place_rng, spec);
+  if (!placed.complete()) throw std::runtime_error("random_bed: the box is too small for the spheres");
   ParticleSystem p;
-  const double cell = 2.2 * s.r_max;
-  std::map<std::array<long, 3>, std::vector<std::size_t>> buckets;
-  const auto key = [&](const Vec3& x) {
-    return std::array<long, 3>{static_cast<long>(std::floor(x.x() / cell)), static_cast<long>(std::floor(x.y() / cell)),
-                               static_cast<long>(std::floor(x.z() / cell))};
-  };
-  while (static_cast<int>(p.size()) < s.count) {
-    const double r = rng.uniform(s.r_min, s.r_max);
-    Vec3 x;
-    for (int a = 0; a < 3; ++a) x[a] = rng.uniform(box.lo[a] + 1.02 * r, box.hi[a] - 1.02 * r);
-    const auto k = key(x);
-    bool free = true;
-    for (long dx = -1; dx <= 1 && free; ++dx)
-      for (long dy = -1; dy <= 1 && free; ++dy)
-        for (long dz = -1; dz <= 1 && free; ++dz) {
-          const auto it = buckets.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it == buckets.end()) continue;
-          for (std::size_t q : it->second)
-            if ((p.position[q] - x).norm() < (1 + s.gap) * (r + p.radius[q])) free = false;
-        }
-    if (!free) continue;
+  for (std::size_t k = 0; k < radii.size(); ++k) {
     Vec3 v, w;
-    for (int a = 0; a < 3; ++a) v[a] = rng.uniform(-s.speed, s.speed);
-    for (int a = 0; a < 3; ++a) w[a] = rng.uniform(-s.spin, s.spin);
-    buckets[k].push_back(p.size());
-    p.add(x, r, m, 0, v, w);
+    for (int a = 0; a < 3; ++a) v[a] = motion_rng.uniform(-s.speed, s.speed);
+    for (int a = 0; a < 3; ++a) w[a] = motion_rng.uniform(-s.spin, s.spin);
+    p.add(placed.position[k], radii[k], m, 0, v, w);
   }
   return p;
 }

@@ -4,26 +4,21 @@
 //   H = V_solid / ((1 - porosity) x y),  V_solid = sum 4/3 pi r^3,
 // hence porosity = 1 - V_solid / (x y H) by construction (to rounding).
 //
-// Gaps: two particles keep a centre distance >= r_i + r_j + g_ij with g_ij = f 2 min(r_i, r_j),
-// the gap being a fraction f (`min_gap_fraction`, default 1 %) of the smaller diameter; a particle
-// keeps a gap f 2 r_i from each wall. Nothing touches at t = 0, so no contact starts with an
-// overlap (and the vdW force, which acts across gaps, starts small).
-//
-// Placement: largest radius first (ties in draw order), each at a uniformly random point of the
-// region its centre may occupy, redrawn while it would come within the gap of a placed particle;
-// a uniform cell grid (cell >= the largest conflict distance 2 r_max (1 + f)) makes each test look
-// at 27 cells, so the expected cost is O(N) below the jamming density of random sequential
-// addition (~0.38 for equal spheres; the paper's start is 0.25). A particle that finds no place in
-// `max_attempts` tries stops the insertion with an InputError naming its radius and the solid
-// fraction reached.
+// Gaps and placement: place_spheres (setup/placement.hpp) with gap fraction f =
+// `min_gap_fraction` (default 1 %): two particles keep a centre distance >= r_i + r_j + g_ij with
+// g_ij = f 2 min(r_i, r_j), a particle keeps a gap f 2 r_i from each wall, so nothing touches at
+// t = 0 (no contact starts with an overlap, and the vdW force, which acts across gaps, starts
+// small). Largest radius first (ties in draw order), each at a uniformly random point of the region
+// its centre may occupy, redrawn while it would come within the gap of a placed particle; expected
+// cost O(N) below the jamming density of random sequential addition (~0.38 for equal spheres; the
+// paper's start is 0.25). A particle that finds no place in `max_attempts` tries stops the
+// insertion with an InputError naming its radius and the solid fraction reached.
 //
 // Output ids: particle k of the result (id k) has radius radii[k], in the order the radii were
 // drawn, not the order they were placed. All start at rest with material index 0.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +27,7 @@
 #include <dempack/core/material.hpp>
 #include <dempack/core/particle_system.hpp>
 #include <dempack/core/vec3.hpp>
+#include <dempack/setup/placement.hpp>
 #include <dempack/setup/random.hpp>
 #include <dempack/walls/box.hpp>
 
@@ -89,55 +85,6 @@ struct Insertion {
   std::uint64_t attempts = 0;  ///< random tries in all (>= particle count)
 };
 
-namespace detail {
-
-/// Uniform grid of placed particles: head-of-list per cell, next-in-cell per particle.
-class PlacementGrid {
- public:
-  PlacementGrid(const Vec3& extent, double min_cell) {
-    for (int a = 0; a < 3; ++a) {
-      n_[a] = std::max(1L, static_cast<long>(std::floor(extent[a] / min_cell)));
-      inv_cell_[a] = static_cast<double>(n_[a]) / extent[a];
-    }
-    head_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), -1);
-  }
-
-  std::array<long, 3> cell_of(const Vec3& x) const {
-    std::array<long, 3> c{};
-    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<long>(x[a] * inv_cell_[a]), 0L, n_[a] - 1);
-    return c;
-  }
-
-  void insert(long particle, const Vec3& x) {
-    const auto c = cell_of(x);
-    const std::size_t k = flat(c[0], c[1], c[2]);
-    if (next_.size() <= static_cast<std::size_t>(particle)) next_.resize(static_cast<std::size_t>(particle) + 1, -1);
-    next_[static_cast<std::size_t>(particle)] = head_[k];
-    head_[k] = particle;
-  }
-
-  /// True when `pred(j)` holds for some placed particle j in the 27 cells around x.
-  template <class Pred>
-  bool any_near(const Vec3& x, Pred&& pred) const {
-    const auto c = cell_of(x);
-    for (long i = std::max(0L, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
-      for (long j = std::max(0L, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
-        for (long k = std::max(0L, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
-          for (long p = head_[flat(i, j, k)]; p >= 0; p = next_[static_cast<std::size_t>(p)])
-            if (pred(static_cast<std::size_t>(p))) return true;
-    return false;
-  }
-
- private:
-  std::size_t flat(long i, long j, long k) const { return static_cast<std::size_t>((k * n_[1] + j) * n_[0] + i); }
-  std::array<long, 3> n_{};
-  Vec3 inv_cell_ = Vec3::Zero();
-  std::vector<long> head_;
-  std::vector<long> next_;
-};
-
-}  // namespace detail
-
 /// Places every radius (m) of `radii` in the box of `spec` without contact; see the file comment.
 /// Throws InputError before placing anything when the box cannot hold the largest particle, and
 /// when a particle finds no place (naming its radius and the solid fraction reached).
@@ -163,46 +110,23 @@ inline Insertion insert_particles(std::span<const double> radii, const BoxSpec& 
                          " m, less than the largest particle with its wall gaps (" + format_value(need) +
                          " m); use more particles, a smaller box.x / box.y or a higher porosity");
 
-  // Largest first; the stable sort keeps draw order among equal radii.
-  std::vector<std::size_t> order(radii.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return radii[a] > radii[b]; });
-
-  const Vec3 extent = out.box.extent();
-  detail::PlacementGrid grid(extent, 2.0 * r_max * (1.0 + f));
-  std::vector<Vec3> position(radii.size(), Vec3::Zero());
+  PlacementSpec placement;
+  placement.gap_fraction = f;
+  placement.max_attempts = spec.max_attempts;
+  placement.order = PlacementOrder::largest_first;   // the stable sort keeps draw order among equal radii
   Rng rng(seed, insertion_stream);
-  double placed_volume = 0;
-  for (std::size_t rank = 0; rank < order.size(); ++rank) {
-    const std::size_t i = order[rank];
-    const double ri = radii[i];
-    const double margin = ri * (1.0 + 2.0 * f);   // centre-to-wall distance
-    bool placed = false;
-    for (std::uint64_t attempt = 0; attempt < spec.max_attempts && !placed; ++attempt) {
-      ++out.attempts;
-      Vec3 x;
-      for (int a = 0; a < 3; ++a) x[a] = rng.uniform(margin, extent[a] - margin);
-      const bool conflict = grid.any_near(x, [&](std::size_t j) {
-        const double rj = radii[j];
-        const double reach = ri + rj + 2.0 * f * std::min(ri, rj);
-        return (x - position[j]).squaredNorm() < reach * reach;
-      });
-      if (conflict) continue;
-      position[i] = x;
-      grid.insert(static_cast<long>(i), x);
-      placed_volume += 4.0 / 3.0 * pi * ri * ri * ri;
-      placed = true;
-    }
-    if (!placed)
-      throw InputError("radius", format_value(ri),
-                       "particle " + std::to_string(rank + 1) + " of " + std::to_string(order.size()) +
-                           " (largest first) found no contact-free place in " + std::to_string(spec.max_attempts) +
-                           " random tries; solid fraction reached " + format_value(placed_volume / out.box.volume()) +
-                           " of the target " + format_value(1.0 - spec.initial_porosity) +
-                           " (raise box.initial_porosity, lower box.min_gap_fraction or raise box.max_attempts)");
-  }
+  const Placement placed = place_spheres(radii, out.box, rng, placement);
+  out.attempts = placed.attempts;
+  if (!placed.complete())
+    throw InputError("radius", format_value(radii[placed.failed]),
+                     "particle " + std::to_string(placed.failed_rank + 1) + " of " + std::to_string(radii.size()) +
+                         " (largest first) found no contact-free place in " + std::to_string(spec.max_attempts) +
+                         " random tries; solid fraction reached " +
+                         format_value(placed.placed_volume / out.box.volume()) + " of the target " +
+                         format_value(1.0 - spec.initial_porosity) +
+                         " (raise box.initial_porosity, lower box.min_gap_fraction or raise box.max_attempts)");
 
-  for (std::size_t k = 0; k < radii.size(); ++k) out.particles.add(out.box.lo + position[k], radii[k], material);
+  for (std::size_t k = 0; k < radii.size(); ++k) out.particles.add(placed.position[k], radii[k], material);
   return out;
 }
 
