@@ -67,7 +67,7 @@ TEST_CASE("placement: contact-free with the gap rule for small and large gaps, p
   }
 }
 
-TEST_CASE("placement: the order decides who is placed first; the same generator state gives the same bits") {
+TEST_CASE("placement: the order decides who is placed first, and the same generator state gives the same bits") {
   const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
   const std::vector<double> radii = uniform_radii(100, 30e-6, 90e-6, 9);
   PlacementSpec largest, given;
