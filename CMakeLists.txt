@@ -11,23 +11,46 @@ option(DEMPACK_BUILD_EXAMPLES "Build the dempack program and the numbered exampl
 option(DEMPACK_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# Scenario files are TOML (toml++, header only, Debian's libtomlplusplus-dev).
-find_package(tomlplusplus 3 REQUIRED)
 if(DEMPACK_ENABLE_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
+# Scenario files are TOML (toml++, Debian's libtomlplusplus-dev): only dempack::scenario needs it.
+# The program and the tests use it; a library-only build makes dempack::scenario when toml++ is there.
+if(DEMPACK_BUILD_EXAMPLES OR DEMPACK_BUILD_TESTS)
+  find_package(tomlplusplus 3 REQUIRED)
+else()
+  find_package(tomlplusplus 3 QUIET)
+endif()
 
-# The library: headers only. Warning flags never go on this target (they would leak into users'
-# builds); they live in cmake/dempack_warnings.cmake for our own executables.
+# The library: headers only, needing Eigen and OpenMP alone. Warning flags never go on this target
+# (they would leak into users' builds); they live in cmake/dempack_warnings.cmake for our own
+# executables.
 add_library(dempack INTERFACE)
 add_library(dempack::dempack ALIAS dempack)
 target_compile_features(dempack INTERFACE cxx_std_20)
 target_include_directories(dempack INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(dempack INTERFACE Eigen3::Eigen tomlplusplus::tomlplusplus)
+target_link_libraries(dempack INTERFACE Eigen3::Eigen)
 if(DEMPACK_ENABLE_OPENMP)
   target_link_libraries(dempack INTERFACE OpenMP::OpenMP_CXX)
+endif()
+
+# The TOML scenario layer on top of it: io/scenario.hpp, io/study.hpp and study/report.hpp (the
+# headers that include toml++). Link dempack::scenario instead of dempack::dempack to read scenario
+# files.
+if(tomlplusplus_FOUND)
+  add_library(dempack_scenario INTERFACE)
+  add_library(dempack::scenario ALIAS dempack_scenario)
+  set_target_properties(dempack_scenario PROPERTIES EXPORT_NAME scenario)
+  target_link_libraries(dempack_scenario INTERFACE dempack tomlplusplus::tomlplusplus)
+  set(DEMPACK_HAVE_SCENARIO ON)
+  # Its headers (relative to include/): the only ones that may include toml++ (tests/CMakeLists.txt
+  # checks that no other header does).
+  set(DEMPACK_SCENARIO_HEADERS dempack/io/scenario.hpp dempack/io/study.hpp dempack/study/report.hpp)
+else()
+  set(DEMPACK_HAVE_SCENARIO OFF)
+  message(STATUS "dempack: toml++ not found, dempack::scenario (the TOML scenario reader) is not built")
 endif()
 
 # Every executable of ours lands in build/<preset>/bin/.
@@ -52,6 +75,11 @@ install(DIRECTORY include/dempack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS dempack EXPORT dempackTargets)
 set(DEMPACK_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/dempack)
 install(EXPORT dempackTargets NAMESPACE dempack:: DESTINATION ${DEMPACK_CMAKE_DIR})
+if(DEMPACK_HAVE_SCENARIO)
+  # A separate export set, so that dempackConfig.cmake loads it only when toml++ is found.
+  install(TARGETS dempack_scenario EXPORT dempackScenarioTargets)
+  install(EXPORT dempackScenarioTargets NAMESPACE dempack:: DESTINATION ${DEMPACK_CMAKE_DIR})
+endif()
 configure_package_config_file(cmake/dempackConfig.cmake.in
   ${PROJECT_BINARY_DIR}/dempackConfig.cmake INSTALL_DESTINATION ${DEMPACK_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/dempackConfigVersion.cmake

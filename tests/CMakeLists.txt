@@ -1,6 +1,10 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
+# `#include <dempack/io/scenario.hpp>` and the other headers of dempack::scenario, as one regex.
+list(JOIN DEMPACK_SCENARIO_HEADERS "|" DEMPACK_SCENARIO_INCLUDE_REGEX)
+string(REPLACE "." "\\." DEMPACK_SCENARIO_INCLUDE_REGEX "${DEMPACK_SCENARIO_INCLUDE_REGEX}")
+
 # One doctest executable per test family (tests/<family>/, mirroring include/dempack/<family>/),
 # each with the shared doctest main. Tests run in a scratch directory under the build tree so that
 # files they write never land in the source tree.
@@ -17,7 +21,15 @@ foreach(family IN LISTS DEMPACK_TEST_FAMILIES)
   endif()
   set(target dempack_test_${family})
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${sources})
-  target_link_libraries(${target} PRIVATE dempack::dempack doctest::doctest)
+  # A family whose sources include a scenario header links dempack::scenario, the others the core alone.
+  set(library dempack::dempack)
+  foreach(src IN LISTS sources)
+    file(STRINGS ${src} scenario_includes REGEX "#include <(${DEMPACK_SCENARIO_INCLUDE_REGEX})>")
+    if(scenario_includes)
+      set(library dempack::scenario)
+    endif()
+  endforeach()
+  target_link_libraries(${target} PRIVATE ${library} doctest::doctest)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     DEMPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -33,22 +45,35 @@ foreach(family IN LISTS DEMPACK_TEST_FAMILIES)
 endforeach()
 
 # Every public header compiles on its own: one generated translation unit per header, compiled
-# by a ctest entry (so a header that is not self-contained fails the suite).
+# by a ctest entry (so a header that is not self-contained fails the suite). The core headers are
+# compiled against dempack::dempack alone and must not include toml++; the scenario headers
+# (DEMPACK_SCENARIO_HEADERS) against dempack::scenario.
 file(GLOB_RECURSE DEMPACK_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/dempack/*.hpp)
 list(FILTER DEMPACK_PUBLIC_HEADERS EXCLUDE REGEX "/detail/")
-set(DEMPACK_HEADER_TUS "")
+set(DEMPACK_CORE_HEADER_TUS "")
+set(DEMPACK_SCENARIO_HEADER_TUS "")
 foreach(header IN LISTS DEMPACK_PUBLIC_HEADERS)
   string(MAKE_C_IDENTIFIER ${header} tu_name)
   set(tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${tu_name}.cpp)
-  file(CONFIGURE OUTPUT ${tu} CONTENT "#include <${header}>\n#include <${header}>  // twice: #pragma once works\n")
-  list(APPEND DEMPACK_HEADER_TUS ${tu})
+  set(content "#include <${header}>\n#include <${header}>  // twice: #pragma once works\n")
+  if(header IN_LIST DEMPACK_SCENARIO_HEADERS)
+    list(APPEND DEMPACK_SCENARIO_HEADER_TUS ${tu})
+  else()
+    string(APPEND content "#ifdef TOMLPLUSPLUS_H\n#error \"${header} includes toml++: only the headers of dempack::scenario may\"\n#endif\n")
+    list(APPEND DEMPACK_CORE_HEADER_TUS ${tu})
+  endif()
+  file(CONFIGURE OUTPUT ${tu} CONTENT "${content}")
 endforeach()
-add_library(dempack_header_check OBJECT EXCLUDE_FROM_ALL ${DEMPACK_HEADER_TUS})
+add_library(dempack_header_check OBJECT EXCLUDE_FROM_ALL ${DEMPACK_CORE_HEADER_TUS})
 target_link_libraries(dempack_header_check PRIVATE dempack::dempack)
 dempack_set_warnings(dempack_header_check)
+add_library(dempack_scenario_header_check OBJECT EXCLUDE_FROM_ALL ${DEMPACK_SCENARIO_HEADER_TUS})
+target_link_libraries(dempack_scenario_header_check PRIVATE dempack::scenario)
+dempack_set_warnings(dempack_scenario_header_check)
 add_test(NAME headers_self_contained
-         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target dempack_header_check)
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target dempack_header_check
+                 dempack_scenario_header_check)
 
 # ctest splits a discovered doctest name at ';', and the entry would then run no case and pass:
 # refuse such names.

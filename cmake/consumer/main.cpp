@@ -1,9 +1,14 @@
-// Built against an installed dempack: one head-on Hertz impact, checked against the input restitution.
+// Built against an installed dempack, the core target alone: one head-on Hertz impact, checked
+// against the input restitution.
 #include <cmath>
 #include <cstdio>
 
 #include <dempack/dempack.hpp>
 #include <dempack/solver/impact.hpp>
+
+#ifdef TOMLPLUSPLUS_H
+#error "dempack/dempack.hpp (the core) included toml++"
+#endif
 
 int main() {
   dempack::ImpactSetup s;

@@ -1,5 +1,7 @@
 #pragma once
-// Umbrella header: the whole public API of dempack (one include for users who want everything).
+// Umbrella header: the whole core API of dempack, dempack::dempack (Eigen and OpenMP only). The
+// TOML scenario layer, dempack::scenario (io/scenario.hpp, io/study.hpp, study/report.hpp, which
+// need toml++), is included on its own.
 #include <dempack/analysis/coordination.hpp>
 #include <dempack/analysis/forces.hpp>
 #include <dempack/analysis/from_simulation.hpp>
@@ -26,8 +28,11 @@
 #include <dempack/contact/rolling/none.hpp>
 #include <dempack/contact/tangential/history.hpp>
 #include <dempack/contact/tangential/none.hpp>
+#include <dempack/core/box.hpp>
 #include <dempack/core/error.hpp>
+#include <dempack/core/json.hpp>
 #include <dempack/core/material.hpp>
+#include <dempack/core/packing.hpp>
 #include <dempack/core/pair_properties.hpp>
 #include <dempack/core/pair_table.hpp>
 #include <dempack/core/particle_system.hpp>
@@ -38,12 +43,12 @@
 #include <dempack/io/checkpoint.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/packing_reader.hpp>
-#include <dempack/io/scenario.hpp>
 #include <dempack/io/vtk.hpp>
 #include <dempack/neighbor/cell_grid.hpp>
 #include <dempack/neighbor/rebuild.hpp>
 #include <dempack/neighbor/verlet_list.hpp>
 #include <dempack/setup/insertion.hpp>
+#include <dempack/setup/placement.hpp>
 #include <dempack/setup/random.hpp>
 #include <dempack/setup/size_distribution.hpp>
 #include <dempack/setup/time_step.hpp>

@@ -27,7 +27,7 @@
 #include <dempack/analysis/porosity.hpp>
 #include <dempack/analysis/rdf.hpp>
 #include <dempack/core/error.hpp>
-#include <dempack/io/json.hpp>
+#include <dempack/core/json.hpp>
 
 namespace dempack::analysis {
 

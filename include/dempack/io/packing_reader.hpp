@@ -34,8 +34,8 @@
 #include <string>
 #include <vector>
 
-#include <dempack/analysis/packing.hpp>
 #include <dempack/core/error.hpp>
+#include <dempack/core/packing.hpp>
 #include <dempack/core/vec3.hpp>
 #include <dempack/walls/box.hpp>
 
