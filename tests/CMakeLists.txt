@@ -74,6 +74,25 @@ dempack_set_warnings(dempack_scenario_header_check)
 add_test(NAME headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target dempack_header_check
                  dempack_scenario_header_check)
+set_tests_properties(headers_self_contained PROPERTIES RESOURCE_LOCK build_tree)
+
+# Concept diagnostics: each file of tests/diagnostics/ plugs a deliberately broken law straight into
+# ContactModel. Its build must fail, and the compiler's output must carry the library's message
+# naming what is missing (contact/concepts.hpp, check_*), not only the raw concept trace.
+set(DEMPACK_BROKEN_LAWS
+  "broken_cohesion\;a CohesionLaw needs .static double range"
+  "broken_tangential\;a TangentialLaw needs a nested type State"
+  "broken_normal\;a NormalLaw's evaluate.. must be noexcept and return NormalResult")
+foreach(entry IN LISTS DEMPACK_BROKEN_LAWS)
+  list(GET entry 0 name)
+  list(GET entry 1 message)
+  add_library(dempack_${name} OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/diagnostics/${name}.cxx)
+  target_link_libraries(dempack_${name} PRIVATE dempack::dempack)
+  add_test(NAME "concept diagnostics: ${name} names the missing member"
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target dempack_${name})
+  set_tests_properties("concept diagnostics: ${name} names the missing member" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "${message}" RESOURCE_LOCK build_tree)
+endforeach()
 
 # ctest splits a discovered doctest name at ';', and the entry would then run no case and pass:
 # refuse such names.

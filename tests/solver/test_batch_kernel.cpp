@@ -1,5 +1,5 @@
 // The four-at-a-time loops (solver/detail/batch_kernel.inc, AVX2 and portable) against the scalar
-// loop that calls each model's evaluate() one contact at a time: for every model of dispatch.hpp
+// loop that calls each model's evaluate() one contact at a time: for every row of the model table
 // (and one without friction or rolling), for pairs and walls, the forces, torques, history and
 // diagnostics must be the same bits. The theory: each lane performs the scalar law's IEEE
 // operations in the same order (the law is one source, a template over the value type). The
@@ -9,10 +9,11 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <string_view>
 #include <vector>
 
-#include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/models.hpp>
 #include <dempack/contact/rolling/none.hpp>
 #include <dempack/contact/tangential/none.hpp>
 #include <dempack/solver/force_loop.hpp>
@@ -318,14 +319,12 @@ TEST_CASE("batch kernel: the same bits as each law's scalar evaluate, for every 
 #else
   MESSAGE("no pack type with this compiler: compared nothing (the scalar loop is the only one)");
 #endif
-  SUBCASE("hertz") { check_model<HertzModel>(100); }
-  SUBCASE("hertz + sjkr") { check_model<HertzSjkrModel>(200); }
-  SUBCASE("hertz + vdw") { check_model<HertzVdwModel>(300); }
-  SUBCASE("hertz + sjkr + vdw") { check_model<HertzSjkrVdwModel>(400); }
-  SUBCASE("hooke") { check_model<HookeModel>(500); }
-  SUBCASE("hooke + sjkr") { check_model<HookeSjkrModel>(600); }
-  SUBCASE("hooke + vdw") { check_model<HookeVdwModel>(700); }
-  SUBCASE("hooke + sjkr + vdw") { check_model<HookeSjkrVdwModel>(800); }
+  // Every row of the model table (contact/models.hpp), each with its own seeds.
+  std::uint64_t seed = 100;
+  for_each_model([&]<class M>(std::string_view normal, std::string_view cohesion) {
+    SUBCASE((std::string(normal) + " + " + std::string(cohesion)).c_str()) { check_model<M>(seed); }
+    seed += 100;
+  });
   SUBCASE("hertz, no friction, no rolling") {
     check_model<ContactModel<Hertz, NoTangential, NoCohesion, NoRolling>>(900);
   }

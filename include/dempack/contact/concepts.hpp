@@ -16,8 +16,8 @@
 //     ContactGeometryOf<T>, NormalResultOf<T>, vec3_t<T>, using the vocabulary of simd/pack.hpp
 //     (lanes::select, lanes::sqrt, ...) for what differs between one contact and a pack. The
 //     force loop then evaluates four contacts at a time (the batched path): a model all of whose
-//     laws are written so is a "lane model". Mark the function DEMPACK_LANES_INLINE: a law called
-//     out of line from the AVX2 loop works, but costs a call per contact;
+//     laws are written so is a "lane model". The batched loops inline the law whatever it is marked;
+//     DEMPACK_LANES_INLINE (as the built-in laws) keeps it inline in other callers too;
 //   * for double only: `struct Params`, `struct State`, the function on ContactGeometry,
 //     NormalResult, Vec3. It works everywhere, and its model takes the scalar path: one contact at
 //     a time, 2.3-3.9x slower per contact (BENCHMARKS.md).

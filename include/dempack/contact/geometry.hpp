@@ -27,9 +27,9 @@ struct ContactGeometryOf {
   bool wall;             ///< a particle-wall contact (a pack holds pairs or walls, never both)
 
   /// Surface gap h = -overlap, m.
-  T gap() const noexcept { return -overlap; }
+  DEMPACK_LANES_INLINE T gap() const noexcept { return -overlap; }
   /// LIGGGHTS' touch test: strict for pairs, gap <= 0 for walls.
-  mask_t<T> touching() const noexcept { return wall ? overlap >= T(0.0) : overlap > T(0.0); }
+  DEMPACK_LANES_INLINE mask_t<T> touching() const noexcept { return wall ? overlap >= T(0.0) : overlap > T(0.0); }
 };
 using ContactGeometry = ContactGeometryOf<double>;
 

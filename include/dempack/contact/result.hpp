@@ -16,7 +16,7 @@ struct NormalResultOf {
   T kt = 0;           ///< tangential stiffness, N/m
   T gamma_t = 0;      ///< tangential damping coefficient, kg/s
 
-  T total() const noexcept { return fn_elastic + fn_damping; }
+  DEMPACK_LANES_INLINE T total() const noexcept { return fn_elastic + fn_damping; }
 };
 using NormalResult = NormalResultOf<double>;
 

@@ -40,7 +40,7 @@ constexpr std::size_t count() {
 
 /// The fields of aggregate `t`, as a tuple of references (up to 10 fields).
 template <class T>
-constexpr auto tie(T& t) {
+DEMPACK_LANES_INLINE constexpr auto tie(T& t) {
   constexpr std::size_t n = count<std::remove_cv_t<T>>();
   static_assert(n <= 10, "a law's ParamsOf / StateOf may have at most 10 fields (group them in structs)");
   if constexpr (n == 0) {
@@ -88,16 +88,54 @@ struct is_pack_vec3 : std::false_type {};
 template <class P>
 struct is_pack_vec3<PackVec3<P>> : std::true_type {};
 
+template <class Tuple, std::size_t... K>
+DEMPACK_LANES_INLINE auto tie_tuple(Tuple& t, std::index_sequence<K...>) {
+  return std::tie(std::get<K>(t)...);
+}
+
+/// The fields of an aggregate or the elements of a std::tuple, as a tuple of references.
 template <class T>
-auto as_tuple(T& t) {
+DEMPACK_LANES_INLINE auto as_tuple(T& t) {
   if constexpr (is_tuple<std::remove_cv_t<T>>::value) {
-    return std::apply([](auto&... x) { return std::tie(x...); }, t);
+    return tie_tuple(t, std::make_index_sequence<std::tuple_size_v<std::remove_cv_t<T>>>{});
   } else {
     return tie(t);
   }
 }
 
 }  // namespace fields
+
+template <class P, class Out, class In>
+DEMPACK_LANES_INLINE void load_lanes(Out& out, const In* const* q) noexcept;
+template <class P, class Out, class In>
+DEMPACK_LANES_INLINE void store_lanes(const In& in, Out* const* out, int n) noexcept;
+
+// Field K of every lane, then the next field (helpers of load_lanes and store_lanes; plain
+// functions rather than lambdas, so that they are forced inline too).
+template <class P, std::size_t K, class OutTuple, class In>
+DEMPACK_LANES_INLINE void load_field(OutTuple& o, const In* const* q) noexcept {
+  using Field = std::remove_cvref_t<decltype(std::get<K>(fields::as_tuple(*q[0])))>;
+  const Field* f[P::width];
+  for (int l = 0; l < P::width; ++l) f[l] = &std::get<K>(fields::as_tuple(*q[l]));
+  load_lanes<P>(std::get<K>(o), f);
+}
+template <class P, class OutTuple, class In, std::size_t... K>
+DEMPACK_LANES_INLINE void load_fields(OutTuple& o, const In* const* q, std::index_sequence<K...>) noexcept {
+  (void)o, (void)q;   // a struct without fields (an empty state)
+  (load_field<P, K>(o, q), ...);
+}
+template <class P, std::size_t K, class InTuple, class Out>
+DEMPACK_LANES_INLINE void store_field(const InTuple& i, Out* const* out, int n) noexcept {
+  using Field = std::remove_cvref_t<decltype(std::get<K>(fields::as_tuple(*out[0])))>;
+  Field* f[P::width];
+  for (int l = 0; l < P::width; ++l) f[l] = &std::get<K>(fields::as_tuple(*out[l]));
+  store_lanes<P>(std::get<K>(i), f, n);
+}
+template <class P, class InTuple, class Out, std::size_t... K>
+DEMPACK_LANES_INLINE void store_fields(const InTuple& i, Out* const* out, int n, std::index_sequence<K...>) noexcept {
+  (void)i, (void)out, (void)n;   // a struct without fields (an empty state)
+  (store_field<P, K>(i, out, n), ...);
+}
 
 /// out (lane form) from the scalar forms q[0..W) of the lanes.
 template <class P, class Out, class In>
@@ -123,16 +161,7 @@ DEMPACK_LANES_INLINE void load_lanes(Out& out, const In* const* q) noexcept {
     auto o = fields::as_tuple(out);
     static_assert(std::tuple_size_v<decltype(o)> == std::tuple_size_v<decltype(fields::as_tuple(*q[0]))>,
                   "the lane form and the scalar form of a law's struct must have the same fields");
-    [&]<std::size_t... K>(std::index_sequence<K...>) {
-      (
-          [&] {
-            using Field = std::remove_cvref_t<decltype(std::get<K>(fields::as_tuple(*q[0])))>;
-            const Field* f[W];
-            for (int l = 0; l < W; ++l) f[l] = &std::get<K>(fields::as_tuple(*q[l]));
-            load_lanes<P>(std::get<K>(o), f);
-          }(),
-          ...);
-    }(std::make_index_sequence<std::tuple_size_v<decltype(o)>>{});
+    load_fields<P>(o, q, std::make_index_sequence<std::tuple_size_v<decltype(o)>>{});
   }
 }
 
@@ -151,16 +180,7 @@ DEMPACK_LANES_INLINE void store_lanes(const In& in, Out* const* out, int n) noex
     for (int l = 0; l < W && l < n; ++l) *out[l] = in;
   } else {
     const auto i = fields::as_tuple(in);
-    [&]<std::size_t... K>(std::index_sequence<K...>) {
-      (
-          [&] {
-            using Field = std::remove_cvref_t<decltype(std::get<K>(fields::as_tuple(*out[0])))>;
-            Field* f[W];
-            for (int l = 0; l < W; ++l) f[l] = &std::get<K>(fields::as_tuple(*out[l]));
-            store_lanes<P>(std::get<K>(i), f, n);
-          }(),
-          ...);
-    }(std::make_index_sequence<std::tuple_size_v<decltype(i)>>{});
+    store_fields<P>(i, out, n, std::make_index_sequence<std::tuple_size_v<decltype(i)>>{});
   }
 }
 
@@ -169,6 +189,15 @@ DEMPACK_LANES_INLINE void store_lanes(const In& in, Out* const* out, int n) noex
 #endif  // DEMPACK_HAVE_PACKS
 
 namespace dempack::lanes {
+
+template <class M, class S>
+DEMPACK_LANES_INLINE S select_fields(const M& m, const S& a, const S& b) noexcept;
+
+template <class M, class O, class X, std::size_t... K>
+DEMPACK_LANES_INLINE void select_each(const M& m, O& o, const X& x, const X& y, std::index_sequence<K...>) noexcept {
+  (void)m, (void)o, (void)x, (void)y;   // a struct without fields (an empty state)
+  ((std::get<K>(o) = select_fields(m, std::get<K>(x), std::get<K>(y))), ...);
+}
 
 /// select(m, a, b) field by field, for a law's state: a where m, else b.
 template <class M, class S>
@@ -183,9 +212,7 @@ DEMPACK_LANES_INLINE S select_fields(const M& m, const S& a, const S& b) noexcep
       S out = a;
       auto o = simd::fields::as_tuple(out);
       const auto x = simd::fields::as_tuple(a), y = simd::fields::as_tuple(b);
-      [&]<std::size_t... K>(std::index_sequence<K...>) {
-        ((std::get<K>(o) = select_fields(m, std::get<K>(x), std::get<K>(y))), ...);
-      }(std::make_index_sequence<std::tuple_size_v<decltype(o)>>{});
+      select_each(m, o, x, y, std::make_index_sequence<std::tuple_size_v<decltype(o)>>{});
       return out;
     }
 #else

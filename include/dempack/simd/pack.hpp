@@ -21,10 +21,11 @@
 // loop's AVX2 instance, picked at run time) one 256-bit register. Only sqrt and the lane-mask bits
 // need the ISA by name; the Isa tag picks them.
 //
-// Why the packs have a user-provided destructor: it makes them non-trivial for calls, so a pack is
-// passed and returned through memory whatever the caller's ISA. Without it a law compiled for
-// baseline x86-64 (returned in memory) and the AVX2 loop calling it (expecting a register) would
-// disagree on where a pack is, silently, whenever the law is not inlined.
+// A pack never crosses a call between code compiled for different ISAs: a law compiled for
+// baseline x86-64 returns a pack in memory, the AVX2 loop would expect it in a register. The
+// batched loops are therefore flattened (every call in them inlined, the laws included, whether
+// or not they are marked DEMPACK_LANES_INLINE), and the few AVX2 helpers below take their
+// arguments by reference.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -111,9 +112,6 @@ struct Mask4 {
   Mask4() noexcept = default;
   DEMPACK_LANES_INLINE explicit Mask4(const m64x4& x) noexcept : m(x) {}
   DEMPACK_LANES_INLINE Mask4(bool b) noexcept : m(m64x4{} - (b ? 1 : 0)) {}   // NOLINT: broadcast
-  Mask4(const Mask4&) noexcept = default;
-  Mask4& operator=(const Mask4&) noexcept = default;
-  DEMPACK_LANES_INLINE ~Mask4() {}   // non-trivial for calls (see the top of this file)
 
   /// All-ones lanes where the flag is set.
   DEMPACK_LANES_INLINE static Mask4 lanes(bool a, bool b, bool c, bool d) noexcept {
@@ -145,9 +143,6 @@ struct Pack4 {
   Pack4() noexcept = default;
   DEMPACK_LANES_INLINE explicit Pack4(const f64x4& x) noexcept : v(x) {}
   DEMPACK_LANES_INLINE Pack4(double x) noexcept : v(f64x4{x, x, x, x}) {}   // NOLINT: broadcast
-  Pack4(const Pack4&) noexcept = default;
-  Pack4& operator=(const Pack4&) noexcept = default;
-  DEMPACK_LANES_INLINE ~Pack4() {}   // non-trivial for calls (see the top of this file)
 
   DEMPACK_LANES_INLINE static Pack4 lanes(double a, double b, double c, double d) noexcept {
     return Pack4(f64x4{a, b, c, d});

@@ -9,8 +9,8 @@
 //               in wall order, then gravity.
 // Phase (b)'s order depends on ids only, never on the list order, on which pairs are listed but
 // out of reach, or on the thread count. Counts and maxima (the diagnostics) are reduced with +
-// and max, which are exact in any order. For the laws of the study, phase (a) and the walls run
-// four contacts at a time (detail/contact_batch.hpp), with the bits of the scalar evaluation.
+// and max, which are exact in any order. For a lane model (contact/concepts.hpp), phase (a) and the
+// walls run four contacts at a time (detail/contact_batch.hpp), with the bits of the scalar evaluation.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -48,7 +48,7 @@ PairForce evaluate_cached(const typename Model::Params& p, const ContactGeometry
 }  // namespace detail
 
 /// Phase (a) for pairs [begin, end), one contact at a time with the model's own evaluate(): the
-/// reference, and the path of any model without a batch twin. With UpdateHistory false the
+/// reference, and the path of a model with a law written for double only. With UpdateHistory false the
 /// history is read but not written (the set-up evaluation, as LIGGGHTS' shearupdate = 0).
 /// `reset_when_out_of_reach` is the default history rule (reset on separation); LIGGGHTS 3.8 mode
 /// keeps it until the rebuild.
@@ -96,7 +96,7 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p,
   return tally;
 }
 
-/// Phase (a) for pairs [begin, end): four at a time where the model has a batch twin (the same
+/// Phase (a) for pairs [begin, end): four at a time for a lane model (the same
 /// bits as the scalar loop), else one at a time.
 template <ContactLaw Model, bool UpdateHistory>
 ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,

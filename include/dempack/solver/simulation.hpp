@@ -17,8 +17,9 @@
 // particle finds); it computes its rows chunk by chunk and, right after each chunk, finishes the
 // particles whose pairs are all done (gather, walls, gravity, the second half kick and the next
 // step's first half), while their data is in cache. Particles with a pair found by the previous
-// thread wait for the one barrier in the middle of the step. The contact laws of dispatch.hpp run
-// four contacts at a time on CPUs with AVX2 (detail/contact_batch.hpp), with the scalar laws' bits.
+// thread wait for the one barrier in the middle of the step. A lane model (every law written over a
+// value type, as the built-in ones are) runs four contacts at a time (detail/contact_batch.hpp;
+// AVX2 where the CPU has it), with the bits of one contact at a time.
 #include <algorithm>
 #include <array>
 #include <atomic>

@@ -6,6 +6,7 @@
 #include <array>
 #include <string_view>
 #include <tuple>
+#include <utility>
 
 #include <dempack/contact/concepts.hpp>
 
@@ -46,11 +47,20 @@ struct CohesionSum {
   template <class T>
     requires(is_scalar_v<T> || (detail::CohesionEvaluates<Laws, T> && ...))
   DEMPACK_LANES_INLINE static T force(const ParamsOf<T>& p, const ContactGeometryOf<T>& g) noexcept {
-    return std::apply([&](const auto&... part) { return (Laws::force(part, g) + ... + T(0.0)); }, p.parts);
+    return sum_forces(p, g, std::index_sequence_for<Laws...>{});
   }
 
   static double range(const Params& p, double ri, double rj) noexcept {
     return std::apply([&](const auto&... part) { return std::max({0.0, Laws::range(part, ri, rj)...}); }, p.parts);
+  }
+
+ private:
+  // A function, not a lambda in std::apply: forced inline like the laws (a call out of the AVX2
+  // loop would cost a register spill per contact).
+  template <class T, std::size_t... K>
+  DEMPACK_LANES_INLINE static T sum_forces(const ParamsOf<T>& p, const ContactGeometryOf<T>& g,
+                                           std::index_sequence<K...>) noexcept {
+    return (Laws::force(std::get<K>(p.parts), g) + ... + T(0.0));
   }
 };
 

@@ -3,7 +3,9 @@
 // contact_batch.hpp includes what it needs first, then this file inside its namespace. No law is
 // written here: the loops gather a pack of contacts, call the model's own evaluate() on it
 // (contact_model.hpp, the laws' headers) and scatter the results. They use only the vocabulary of
-// simd/pack.hpp.
+// simd/pack.hpp. Both loops are flattened: every call in them is inlined, the model's laws included,
+// so that no pack crosses a call between code of different ISAs (simd/pack.hpp) and the packs
+// stay in registers.
 
 /// Four flag bytes (0 or 1) from a 4-bit mask, and back.
 inline constexpr std::uint32_t lane_bytes[16] = {
@@ -27,7 +29,7 @@ DEMPACK_KERNEL_INLINE typename Model::template ParamsOf<P> load_params(const typ
 /// model evaluates them and the results go back to the pairs' slots and history. Each pair gets
 /// exactly what the scalar loop (compute_pair_forces_scalar) gives it.
 template <ContactLaw Model, bool UpdateHistory>
-ContactTally pair_forces_batched(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,
+[[gnu::flatten]] ContactTally pair_forces_batched(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,
                                  typename Model::History* history, ForceSlot* out, std::uint8_t* active,
                                  bool reset_when_out_of_reach, double dt, std::size_t begin,
                                  std::size_t end) noexcept {
@@ -161,7 +163,7 @@ ContactTally pair_forces_batched(const ParticleSystem& p, const PairInputs<typen
 /// add_wall_forces_scalar: per block of particles, the (particle, wall) contacts within reach are
 /// listed in (particle, wall) order, evaluated, and added in that order; then gravity.
 template <ContactLaw Model, bool UpdateHistory>
-ContactTally wall_forces_batched(ParticleSystem& p, const Box& box, const WallInputs<typename Model::Params>& in,
+[[gnu::flatten]] ContactTally wall_forces_batched(ParticleSystem& p, const Box& box, const WallInputs<typename Model::Params>& in,
                                  typename Model::History* history, std::uint8_t* touched, const Vec3& gravity,
                                  double dt, std::size_t begin, std::size_t end) noexcept {
   using History = typename Model::History;
