@@ -24,8 +24,8 @@
 // A pack never crosses a call between code compiled for different ISAs: a law compiled for
 // baseline x86-64 returns a pack in memory, the AVX2 loop would expect it in a register. The
 // batched loops are therefore flattened (every call in them inlined, the laws included, whether
-// or not they are marked DEMPACK_LANES_INLINE), and the few AVX2 helpers below take their
-// arguments by reference.
+// or not they are marked DEMPACK_LANES_INLINE), the AVX2 loop exists only in optimised builds
+// (flatten needs the inliner), and the few AVX2 helpers below take their arguments by reference.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -40,7 +40,12 @@
 #define DEMPACK_HAVE_PACKS 1
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
+// Only in optimised builds: there the batched loops are flattened, so no pack crosses a call
+// between the AVX2 loop and code compiled for baseline x86-64. Unoptimised (-O0) builds inline
+// nothing but always_inline functions, so they run the portable pack (the same bits) instead.
+#if defined(__OPTIMIZE__)
 #define DEMPACK_HAVE_AVX2_PACK 1
+#endif
 #endif
 #endif
 
