@@ -6,8 +6,12 @@ list(JOIN DEMPACK_SCENARIO_HEADERS "|" DEMPACK_SCENARIO_INCLUDE_REGEX)
 string(REPLACE "." "\\." DEMPACK_SCENARIO_INCLUDE_REGEX "${DEMPACK_SCENARIO_INCLUDE_REGEX}")
 
 # One doctest executable per test family (tests/<family>/, mirroring include/dempack/<family>/),
-# each with the shared doctest main. Tests run in a scratch directory under the build tree so that
-# files they write never land in the source tree.
+# each linked with the shared doctest main. That main (the whole doctest implementation) is compiled
+# once, not once per family: under ASan it cost as much as a heavy test file each time. Tests run
+# in a scratch directory under the build tree so that files they write never land in the source tree.
+add_library(dempack_doctest_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+target_link_libraries(dempack_doctest_main PUBLIC doctest::doctest)
+dempack_set_warnings(dempack_doctest_main)
 set(DEMPACK_TEST_WORKDIR ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${DEMPACK_TEST_WORKDIR})
 file(GLOB DEMPACK_TEST_FAMILIES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -20,7 +24,7 @@ foreach(family IN LISTS DEMPACK_TEST_FAMILIES)
     continue()
   endif()
   set(target dempack_test_${family})
-  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${sources})
+  add_executable(${target} ${sources})
   # A family whose sources include a scenario header links dempack::scenario, the others the core alone.
   set(library dempack::dempack)
   foreach(src IN LISTS sources)
@@ -29,19 +33,36 @@ foreach(family IN LISTS DEMPACK_TEST_FAMILIES)
       set(library dempack::scenario)
     endif()
   endforeach()
-  target_link_libraries(${target} PRIVATE ${library} doctest::doctest)
+  target_link_libraries(${target} PRIVATE ${library} dempack_doctest_main)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     DEMPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DEMPACK_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
   dempack_set_warnings(${target})
+  # A family that calls the program (through support/run_dempack.hpp) needs it built first; the
+  # others compile alongside it.
   if(TARGET dempack_cli)
-    add_dependencies(${target} dempack_cli)   # CLI tests call the program
+    foreach(src IN LISTS sources)
+      file(STRINGS ${src} program_includes REGEX "#include \"support/run_dempack.hpp\"")
+      if(program_includes)
+        add_dependencies(${target} dempack_cli)
+        break()
+      endif()
+    endforeach()
   endif()
   # A case that cannot run here (e.g. tests/liggghts/ without liggghts) prints DEMPACK_TEST_SKIPPED:
   # ctest reports it as skipped, not passed.
+  # ctest -j starts the costliest tests first. On a fresh checkout (CI: no CTestCostData.txt yet)
+  # it knows only COST: these families' cases run the program for up to minutes (under ASan), and
+  # started last they would leave one core idle at the end.
+  set(cost 1)
+  if(family STREQUAL "study")
+    set(cost 100)
+  elseif(family MATCHES "^(pack|liggghts|solver)$")
+    set(cost 50)
+  endif()
   doctest_discover_tests(${target} WORKING_DIRECTORY ${DEMPACK_TEST_WORKDIR} TEST_PREFIX "${family}: "
-                         PROPERTIES SKIP_REGULAR_EXPRESSION "DEMPACK_TEST_SKIPPED")
+                         PROPERTIES SKIP_REGULAR_EXPRESSION "DEMPACK_TEST_SKIPPED" COST ${cost})
 endforeach()
 
 # Every public header compiles on its own: one generated translation unit per header, compiled

@@ -375,7 +375,7 @@ TEST_CASE("batch kernel: the same bits as each law's scalar evaluate, for every 
 #if defined(DEMPACK_HAVE_AVX2_PACK)
   if (!detail::cpu_has_avx2()) MESSAGE("this CPU has no AVX2: the AVX2 loops were not compared (the portable pack was)");
 #elif defined(DEMPACK_HAVE_PACKS)
-  MESSAGE("no AVX2 pack in this build (not x86, or not optimised): the portable pack was compared");
+  MESSAGE("no AVX2 pack in this build (not x86, not optimised, or DEMPACK_NO_AVX2): the portable pack was compared");
 #else
   MESSAGE("no pack type with this compiler: compared nothing (the scalar loop is the only one)");
 #endif

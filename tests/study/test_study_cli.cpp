@@ -264,8 +264,14 @@ TEST_CASE("study: interrupted and started again, it finishes with the same bits"
   const std::string file = write_tiny("tiny_study_int");
   for (const char* d : {"tiny_int", "tiny_ref"}) fs::remove_all(d);
   // The Hertz half of the tiny study, one run at a time, each 2.5 times longer: several seconds in
-  // all, so that a SIGINT after one second lands while a run is going.
-  const std::vector<std::string> args = {file, "--only", "model=hertz", "--set", "run.max_time=0.004", "--jobs", "1",
+  // all, so that a SIGINT after one second lands while a run is going. Under the sanitizers the
+  // program is some ten times slower, and the study's own length is enough.
+#if defined(__SANITIZE_ADDRESS__)
+  const char* max_time = "run.max_time=0.0016";
+#else
+  const char* max_time = "run.max_time=0.004";
+#endif
+  const std::vector<std::string> args = {file, "--only", "model=hertz", "--set", max_time, "--jobs", "1",
                                          "--threads", "1", "--no-plots", "--out"};
   auto with_out = [&](const std::string& out) {
     auto a = args;

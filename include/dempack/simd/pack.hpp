@@ -43,7 +43,9 @@
 // Only in optimised builds: there the batched loops are flattened, so no pack crosses a call
 // between the AVX2 loop and code compiled for baseline x86-64. Unoptimised (-O0) builds inline
 // nothing but always_inline functions, so they run the portable pack (the same bits) instead.
-#if defined(__OPTIMIZE__)
+// DEMPACK_NO_AVX2 leaves the AVX2 instance out too (the asan preset does: the sanitizers check the
+// portable instance of the same loop source, and the build takes a fraction of the time).
+#if defined(__OPTIMIZE__) && !defined(DEMPACK_NO_AVX2)
 #define DEMPACK_HAVE_AVX2_PACK 1
 #endif
 #endif

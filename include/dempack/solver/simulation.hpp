@@ -24,8 +24,6 @@
 // Around the loop: the per-contact constants it reads (solver/contact_cache.hpp), what it leaves
 // per contact for for_each_contact (solver/contact_records.hpp), the state blob (solver/state_io.hpp).
 #include <algorithm>
-#include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>

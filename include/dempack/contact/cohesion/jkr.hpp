@@ -93,22 +93,36 @@ struct Jkr {
     return -separation_limit(p, radius_eff) * (1.0 + 1e-6);
   }
 
-  /// x = sqrt(a) of the contact radius at overlap delta >= delta_c (see the file comment):
-  /// with P = R* delta and u = c^2 R*^2 / 16, the resolvent cubic m^3 + P m - 2u = 0 has the real
-  /// root m = A + B, A = cbrt(u + sqrt(u^2 + (P/3)^3)), B = -P / (3A), evaluated as
+  /// The terms of the resolvent cubic m^3 + P m - 2u = 0 at overlap delta (see the file comment):
+  /// cr = c R*, u = c^2 R*^2 / 16 and P/3, with P = R* delta.
+  template <class T>
+  struct Resolvent {
+    T cr, u, p3;
+    /// delta >= delta_c: the cubic's discriminant u^2 + (P/3)^3 is not negative.
+    DEMPACK_LANES_INLINE auto within_limit() const noexcept { return u * u + p3 * p3 * p3 >= 0.0; }
+  };
+  template <class T>
+  DEMPACK_LANES_INLINE static Resolvent<T> resolvent(const T& c, const T& radius_eff, const T& delta) noexcept {
+    const T cr = c * radius_eff;
+    return {cr, cr * cr / 16.0, radius_eff * delta / 3.0};
+  }
+
+  /// x = sqrt(a) of the contact radius at overlap delta >= delta_c: the cubic's real root
+  /// m = A + B, A = cbrt(u + sqrt(u^2 + (P/3)^3)), B = -P / (3A), evaluated as
   /// 2u / (A^2 + B^2 + P/3), which does not cancel for any sign of delta; then s = sqrt(2m) and
   /// x = (s + sqrt(2 c R* / s - s^2)) / 2.
   template <class T>
-  DEMPACK_LANES_INLINE static T root_of_contact_radius(const T& c, const T& radius_eff, const T& delta) noexcept {
-    const T cr = c * radius_eff;
-    const T u = cr * cr / 16.0;
-    const T p3 = radius_eff * delta / 3.0;
-    const T disc = lanes::max(u * u + p3 * p3 * p3, T(0.0));   // < 0 only beyond delta_c (rounding)
-    const T a = lanes::cbrt(u + lanes::sqrt(disc));
-    const T b = -p3 / a;
-    const T m = 2.0 * u / (a * a + b * b + p3);
+  DEMPACK_LANES_INLINE static T root_of_contact_radius(const Resolvent<T>& q) noexcept {
+    const T disc = lanes::max(q.u * q.u + q.p3 * q.p3 * q.p3, T(0.0));   // < 0 only beyond delta_c (rounding)
+    const T a = lanes::cbrt(q.u + lanes::sqrt(disc));
+    const T b = -q.p3 / a;
+    const T m = 2.0 * q.u / (a * a + b * b + q.p3);
     const T s = lanes::sqrt(2.0 * m);
-    return 0.5 * (s + lanes::sqrt(lanes::max(2.0 * cr / s - s * s, T(0.0))));
+    return 0.5 * (s + lanes::sqrt(lanes::max(2.0 * q.cr / s - s * s, T(0.0))));
+  }
+  template <class T>
+  DEMPACK_LANES_INLINE static T root_of_contact_radius(const T& c, const T& radius_eff, const T& delta) noexcept {
+    return root_of_contact_radius(resolvent(c, radius_eff, delta));
   }
 
   /// The contact at this geometry and state: the normal response (replacing the normal law's),
@@ -118,13 +132,10 @@ struct Jkr {
                                                                       const ContactGeometryOf<T>& g,
                                                                       const StateOf<T>& s) noexcept {
     const T r = g.radius_eff;
-    const T cr = p.adhesion_root * r;
-    const T u = cr * cr / 16.0;
-    const T p3 = r * g.overlap / 3.0;
-    const auto within_limit = u * u + p3 * p3 * p3 >= 0.0;   // delta >= delta_c
-    const mask_t<T> held = g.touching() | (s.bonded & within_limit);
+    const Resolvent<T> q = resolvent(p.adhesion_root, r, g.overlap);
+    const mask_t<T> held = g.touching() | (s.bonded & q.within_limit());
 
-    const T x = root_of_contact_radius(p.adhesion_root, r, g.overlap);
+    const T x = root_of_contact_radius(q);
     const T a = x * x;
     const T x3 = a * x;
     const T sn = 2.0 * p.young_eff * a;
