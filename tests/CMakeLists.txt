@@ -95,7 +95,8 @@ dempack_set_warnings(dempack_scenario_header_check)
 add_test(NAME headers_self_contained
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target dempack_header_check
                  dempack_scenario_header_check)
-set_tests_properties(headers_self_contained PROPERTIES RESOURCE_LOCK build_tree)
+# Some 200 s of compiling, one header after another: started first, it runs beside the others.
+set_tests_properties(headers_self_contained PROPERTIES RESOURCE_LOCK build_tree COST 200)
 
 # Concept diagnostics: each file of tests/diagnostics/ plugs a deliberately broken law straight into
 # ContactModel. Its build must fail, and the compiler's output must carry the library's message
@@ -128,5 +129,5 @@ if(DEMPACK_PYTHON3)
            COMMAND ${DEMPACK_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scripts/lammps_jkr_compare.py
                    --dempack $<TARGET_FILE:dempack_cli>)
   set_tests_properties("lammps: full JKR impacts agree with pair_style granular jkr within 1%"
-                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 COST 50)
 endif()
