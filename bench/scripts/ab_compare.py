@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Two dempack binaries side by side: the same `dempack bench` cases, alternating A and B run by
 run, so that both see the same machine state; prints the median particle-steps/s of each and the
-ratio B/A per case, and checks that both give the same state_checksum.
+ratio B/A per case, the median of the ratios of consecutive A, B runs (which follows a machine whose
+speed drifts between minutes better than the ratio of the medians does), and checks that both
+give the same state_checksum. The order within a pair alternates (A B, B A, ...), so that neither
+binary always runs second.
 
 usage: ab_compare.py OLD_BINARY NEW_BINARY [--reps 5] [--steps 10000] [--threads 1,2]
 Run it alone on the machine (another job on the cores makes every timing meaningless)."""
@@ -32,19 +35,21 @@ def main():
     ap.add_argument("--steps", type=int, default=10000)
     ap.add_argument("--threads", default="1,2")
     a = ap.parse_args()
-    print("| case | threads | old median (particle-steps/s) | new median | new / old | checksums equal |")
-    print("|---|---|---|---|---|---|")
+    print("| case | threads | old median (particle-steps/s) | new median | new / old | median of paired new / old | checksums equal |")
+    print("|---|---|---|---|---|---|---|")
     for threads in [int(t) for t in a.threads.split(",")]:
         for label, args in CASES:
             old, new, sums = [], [], set()
-            for _ in range(a.reps):
-                for binary, store in ((a.old, old), (a.new, new)):
+            for rep in range(a.reps):
+                order = ((a.old, old), (a.new, new)) if rep % 2 == 0 else ((a.new, new), (a.old, old))
+                for binary, store in order:
                     rate, checksum = bench(binary, args, a.steps, threads)
                     store.append(rate)
                     sums.add(checksum)
             mo, mn = statistics.median(old), statistics.median(new)
-            print(f"| {label} | {threads} | {mo:.3e} | {mn:.3e} | {mn / mo:.3f} | {'yes' if len(sums) == 1 else 'NO'} |",
-                  flush=True)
+            paired = statistics.median(n / o for o, n in zip(old, new))
+            print(f"| {label} | {threads} | {mo:.3e} | {mn:.3e} | {mn / mo:.3f} | {paired:.3f} | "
+                  f"{'yes' if len(sums) == 1 else 'NO'} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -32,7 +32,8 @@ struct ForceSlot {
 
 /// Where the pair loop records, per listed pair (list order), what a pair's two force slots do not
 /// hold, so that the forces of the last evaluation can be reported without evaluating a law again
-/// (Simulation::for_each_contact). Written beside the slots, zeroed where they are.
+/// (Simulation::for_each_contact). Written beside the slots, zeroed where they are. Null pointers:
+/// nothing is recorded (Simulation records only the last step of each run(), the one a report can read).
 struct PairRecords {
   double* normal_force;     ///< signed normal force on i along n (repulsive > 0), N
   std::uint8_t* touching;   ///< 1 while the pair overlaps (0: only a cohesion law's range, e.g. vdW)
@@ -48,7 +49,7 @@ struct WallRecord {
 
 /// Where the wall loop records the contacts it evaluates. Particle q's candidate walls
 /// (WallInputs::candidates) own records [record_begin[q], record_begin[q + 1]) in wall order, so
-/// only the few particles near a wall have any.
+/// only the few particles near a wall have any. Null pointers: nothing is recorded.
 struct WallRecords {
   WallRecord* record;
   /// Per particle with candidate walls: bit w set = wall w was within reach at the last

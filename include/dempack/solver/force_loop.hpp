@@ -73,8 +73,10 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p, const PairInput
         active[k] = 0;
         out[in.slot_i[k]] = ForceSlot{Vec3::Zero(), Vec3::Zero()};
         out[in.slot_j[k]] = ForceSlot{Vec3::Zero(), Vec3::Zero()};
-        record.normal_force[k] = 0;
-        record.touching[k] = 0;
+        if (record.normal_force) {
+          record.normal_force[k] = 0;
+          record.touching[k] = 0;
+        }
         if constexpr (UpdateHistory) {
           if (reset_when_out_of_reach) history[k] = History{};
         }
@@ -93,8 +95,10 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p, const PairInput
     }
     out[in.slot_i[k]] = ForceSlot{f.force, f.torque_i};
     out[in.slot_j[k]] = ForceSlot{-f.force, f.torque_j};
-    record.normal_force[k] = f.normal_force;
-    record.touching[k] = f.touching;
+    if (record.normal_force) {
+      record.normal_force[k] = f.normal_force;
+      record.touching[k] = f.touching;
+    }
     active[k] = 1;
     if (f.touching) {
       ++tally.pairs;
@@ -254,15 +258,16 @@ ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box, const Wal
       p.force[q] += f.force;
       p.torque[q] += f.torque_i;
       reached |= bit;
-      record.record[wall_record_index(in.record_begin, candidates, q, bit)] =
-          WallRecord{f.force, f.torque_i, f.normal_force, f.touching};
+      if (record.record)
+        record.record[wall_record_index(in.record_begin, candidates, q, bit)] =
+            WallRecord{f.force, f.torque_i, f.normal_force, f.touching};
       if (f.touching) {
         ++tally.walls;
         tally.max_overlap_ratio = std::max(tally.max_overlap_ratio, g.overlap / g.radius_i);
       }
     }
     if constexpr (UpdateHistory) touched[q] = bits;
-    if (candidates != 0) record.reached[q] = static_cast<std::uint8_t>(reached);
+    if (candidates != 0 && record.reached) record.reached[q] = static_cast<std::uint8_t>(reached);
     p.force[q] += p.mass[q] * gravity;
   }
   return tally;

@@ -201,12 +201,16 @@ class Simulation {
         ContactTally pair_tally, wall_tally;
         const std::size_t d = std::max(b, slots_[t].deferred_end);
         const bool next = s + 1 < n;
+        // Only the last step of a run() is recorded: for_each_contact is called between runs, so
+        // no report reads the records of any other step (and the stores cost a few percent).
+        const PairRecords pair_records = next ? PairRecords{nullptr, nullptr} : records_.pair_records();
+        const WallRecords wall_records = next ? WallRecords{nullptr, nullptr} : records_.wall_records();
         double moved_next = 0;
         const auto finish = [&](std::size_t from, std::size_t to) {
           gather_pair_forces(P, incidence_, records_.slot.data(), from, to);
           lap(timings().pair_seconds);
           wall_tally.merge(add_wall_forces<Model, true>(P, box_, wall_inputs(), wall_history_.data(),
-                                                        wall_touched_.data(), records_.wall_records(),
+                                                        wall_touched_.data(), wall_records,
                                                         config_.gravity, dt, from, to));
           lap(timings().wall_seconds);
           verlet_second_half(P, dt, from, to);
@@ -219,7 +223,7 @@ class Simulation {
         for (std::size_t r0 = b; r0 < e; r0 += chunk_rows) {
           const std::size_t r1 = std::min(e, r0 + chunk_rows);
           pair_tally.merge(compute_pair_forces<Model, true>(P, pair_inputs(), history_.data(), records_.slot.data(),
-                                                            records_.pair_records(), records_.active.data(),
+                                                            pair_records, records_.active.data(),
                                                             reset_out_of_reach(), dt, list_.row_begin(r0),
                                                             list_.row_begin(r1)));
           const std::size_t from = std::max(r0, d);

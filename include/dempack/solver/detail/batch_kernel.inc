@@ -95,8 +95,10 @@ template <ContactLaw Model, bool UpdateHistory>
     for (int s = 0; s < m; ++s) {
       out[in.slot_i[idle[s]]] = ForceSlot{Vec3::Zero(), Vec3::Zero()};
       out[in.slot_j[idle[s]]] = ForceSlot{Vec3::Zero(), Vec3::Zero()};
-      record.normal_force[idle[s]] = 0;
-      record.touching[idle[s]] = 0;
+      if (record.normal_force) {
+        record.normal_force[idle[s]] = 0;
+        record.touching[idle[s]] = 0;
+      }
       if constexpr (UpdateHistory) {
         if (reset_when_out_of_reach) history[idle[s]] = History{};
       }
@@ -146,12 +148,14 @@ template <ContactLaw Model, bool UpdateHistory>
       P::scatter3(f.torque_i.x, f.torque_i.y, f.torque_i.z, slot + 3, si, 6, valid);
       P::scatter3(-f.force.x, -f.force.y, -f.force.z, slot, sj, 6, valid);
       P::scatter3(f.torque_j.x, f.torque_j.y, f.torque_j.z, slot + 3, sj, 6, valid);
-      double normal[W];
-      f.normal_force.store(normal);
-      const int touch = f.touching.bits();
-      for (int l = 0; l < valid; ++l) {
-        record.normal_force[k[l]] = normal[l];
-        record.touching[k[l]] = static_cast<std::uint8_t>((touch >> l) & 1);
+      if (record.normal_force) {
+        double normal[W];
+        f.normal_force.store(normal);
+        const int touch = f.touching.bits();
+        for (int l = 0; l < valid; ++l) {
+          record.normal_force[k[l]] = normal[l];
+          record.touching[k[l]] = static_cast<std::uint8_t>((touch >> l) & 1);
+        }
       }
       if constexpr (UpdateHistory) {
         History* ho[W];
@@ -225,7 +229,7 @@ template <ContactLaw Model, bool UpdateHistory>
       unsigned within = 0;
       for (int w = 0; w < 6; ++w) within |= static_cast<unsigned>(!(distance[w] > reach)) << w;
       within &= candidates;
-      record.reached[q] = static_cast<std::uint8_t>(within);
+      if (record.reached) record.reached[q] = static_cast<std::uint8_t>(within);
       if constexpr (UpdateHistory) {
         // A wall left behind: its history goes (rare; the bits say which).
         if (const unsigned stale = touched[q] & ~within) {
@@ -292,7 +296,7 @@ template <ContactLaw Model, bool UpdateHistory>
         p.force[q] += force;
         p.torque[q] += torque;
         const bool touch = touch_bits[s / W] & (1 << (s % W));
-        record.record[lane_record[s]] = WallRecord{force, torque, res[fn][s], touch};
+        if (record.record) record.record[lane_record[s]] = WallRecord{force, torque, res[fn][s], touch};
         if constexpr (UpdateHistory) {
           // As the scalar loop: updated while touching, else reset (walls never keep stale history).
           History& h = history[static_cast<std::size_t>(lane_w[s]) * in.stride + q];
