@@ -61,6 +61,9 @@ void bench_help() {
                "                              tangential history and CDT rolling\n"
                "  --cohesion NAME             cohesion law (default none): " << join_names(cohesion_names, "|") << "\n"
                "  --threads N                 OpenMP threads (default: OMP_NUM_THREADS or all cores)\n"
+               "  --balance-every N           move the threads' blocks of particles towards equal work time\n"
+               "                              every N steps (default 256; 0 = equal blocks); the JSON's\n"
+               "                              thread_blocks gives the particles per thread at the end\n"
                "  --steps N                   steps to time (default 20000)\n"
                "  --dt S                      time step, s (default 1e-8)\n"
                "  --skin M                    Verlet skin, m (default 0: automatic, 0.2 x smallest radius)\n"
@@ -188,6 +191,11 @@ json::Value time_solver(bench::Bed&& bed, const Material& m, const SimulationCon
   out.set("phase_seconds", std::move(phases));
   out.set("mean_speed", bench::mean_speed(sim.particles()));
   out.set("state_checksum", hex(sim.state_checksum()));
+  // Particles per thread at the end: unequal where the balancing found unequal cores.
+  json::Array blocks;
+  const auto& bounds = sim.thread_blocks();
+  for (std::size_t t = 0; t + 1 < bounds.size(); ++t) blocks.emplace_back(bounds[t + 1] - bounds[t]);
+  out.set("thread_blocks", std::move(blocks));
   return out;
 }
 
@@ -195,7 +203,8 @@ json::Value time_solver(bench::Bed&& bed, const Material& m, const SimulationCon
 
 int run_bench(const std::vector<std::string>& argv) {
   const Args a(argv, {"--state", "--model", "--cohesion", "--threads", "--steps", "--dt", "--skin", "--seed",
-                      "--make-dense-bed", "--velocities", "--set", "--dump", "--dump-every", "--write-start"},
+                      "--make-dense-bed", "--velocities", "--set", "--dump", "--dump-every", "--write-start",
+                      "--balance-every"},
                {"--help"}, {{"--box", 6}, {"--tile", 2}});
   if (a.has("--help")) {
     bench_help();
@@ -289,6 +298,9 @@ int run_bench(const std::vector<std::string>& argv) {
   if (!(config.dt > 0)) throw InputError("--dt", a.text("--dt", ""), "must be > 0");
   if (model_options_set) config.options = scenario.model.contact_options();
   config.skin = a.number("--skin", 0.0);
+  const long balance = a.integer("--balance-every", static_cast<long>(config.balance_every_steps));
+  if (balance < 0) throw InputError("--balance-every", a.text("--balance-every", ""), "must be >= 0 (0 = equal blocks)");
+  config.balance_every_steps = static_cast<std::uint64_t>(balance);
   if (config.skin < 0) throw InputError("--skin", a.text("--skin", ""), "must be >= 0 (0 = automatic)");
   std::optional<Box> box;
   if (a.has("--box")) {

@@ -188,3 +188,39 @@ TEST_CASE("issue size: a 1000-particle bed under gravity rebuilt every step equa
   CHECK(a.diagnostics.neighbor_rebuilds >= 10);
   CHECK(a.diagnostics.neighbor_rebuilds < steps / 10);
 }
+
+TEST_CASE("balancing the threads' blocks at every step moves the blocks, not the bits (2, 3 and 4 threads)") {
+  // detail::BlockSplit moves the blocks after the clock, which differs from run to run; the
+  // result must not follow. Balancing at every step moves them as often as possible.
+  const Material m = soft_material();
+  const Box box{Vec3::Zero(), Vec3(1.2e-3, 1.2e-3, 1.2e-3)};
+  BedSpec spec;
+  spec.count = 400;
+  spec.speed = 0.3;
+  spec.seed = 7;
+  const ParticleSystem start = random_bed(spec, box, m);
+  SimulationConfig config;
+  config.dt = 4e-7;
+  config.balance_every_steps = 0;
+  const Run ref = run_bed<HertzSjkrVdwModel>(start, box, m, config, 600);
+  REQUIRE(ref.diagnostics.contacts.pairs > 150);
+  config.balance_every_steps = 1;
+  bool moved = false;
+  for (int threads = 2; threads <= 4; ++threads) {
+    INFO("threads = " << threads);
+    ThreadCount tc(threads);
+    Simulation<HertzSjkrVdwModel> sim({m}, 0, start, box, config);
+    for (int piece = 0; piece < 12; ++piece) sim.run(50);
+    CHECK(sim.state_checksum() == ref.checksum);
+    CHECK(bitwise_equal_states(sim.particles(), ref.particles));
+    const auto& bounds = sim.thread_blocks();
+    REQUIRE(bounds.size() == static_cast<std::size_t>(threads) + 1);
+    CHECK(bounds.front() == 0);
+    CHECK(bounds.back() == start.size());
+    for (std::size_t t = 0; t + 1 < bounds.size(); ++t) {
+      CHECK(bounds[t + 1] - bounds[t] >= start.size() / (4 * threads));   // no thread starved
+      moved = moved || bounds[t] != start.size() * t / threads;
+    }
+  }
+  CHECK(moved);   // else this test did not test balancing
+}

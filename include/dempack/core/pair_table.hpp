@@ -20,9 +20,10 @@ class PairTable {
       for (std::size_t j = 0; j < n_; ++j) table_.push_back(make(materials[i], materials[j]));
   }
 
-  const P& operator()(std::size_t i, std::size_t j) const noexcept { return table_[i * n_ + j]; }
+  const P& operator()(std::size_t i, std::size_t j) const noexcept { return table_[index(i, j)]; }
   std::size_t size() const noexcept { return n_; }
-  /// The table row by row: (i, j) at i * size() + j, as the force loops index it.
+  /// Where (i, j) is in data(): row by row, as the force loops index the table.
+  std::size_t index(std::size_t i, std::size_t j) const noexcept { return i * n_ + j; }
   const P* data() const noexcept { return table_.data(); }
 
  private:

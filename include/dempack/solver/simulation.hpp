@@ -16,10 +16,12 @@
 // Schedule of a step (run()): each thread owns a block of particles and of list rows (the pairs a
 // particle finds); it computes its rows chunk by chunk and, right after each chunk, finishes the
 // particles whose pairs are all done (gather, walls, gravity, the second half kick and the next
-// step's first half), while their data is in cache. Particles with a pair found by the previous
-// thread wait for the one barrier in the middle of the step. A lane model (every law written over a
-// value type, as the built-in ones are) runs four contacts at a time (detail/contact_batch.hpp;
-// AVX2 where the CPU has it), with the bits of one contact at a time.
+// step's first half), while their data is in cache. The rows whose pairs reach the next thread's
+// particles go first, and the few particles with a pair found by an earlier thread's rows wait
+// for that thread's flag (detail::StepFlag), not for a barrier: one barrier per step, at its start
+// (the rebuild decision). The blocks follow the threads' measured work time (detail::BlockSplit).
+// A lane model (every law written over a value type, as the built-in ones are) runs four contacts
+// at a time (detail/contact_batch.hpp; AVX2 where the CPU has it), with the bits of one contact at a time.
 //
 // Around the loop: the per-contact constants it reads (solver/contact_cache.hpp), what it leaves
 // per contact for for_each_contact (solver/contact_records.hpp), the state blob (solver/state_io.hpp).
@@ -31,10 +33,12 @@
 #include <exception>
 #include <istream>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -72,6 +76,9 @@ struct SimulationConfig {
   double skin = 0;
   /// Rebuild the neighbour list at every step. Slower, same results (tests use it).
   bool rebuild_every_step = false;
+  /// With several threads, the threads' blocks of particles are moved every this many steps
+  /// towards equal work time per thread (detail::BlockSplit); 0 = equal blocks. Same results.
+  std::uint64_t balance_every_steps = 256;
 
   void validate() const {
     require(dt > 0 && std::isfinite(dt), "dt", dt, "must be > 0");
@@ -146,13 +153,19 @@ class Simulation {
       if (master) {
         barrier_storage.emplace(static_cast<unsigned>(threads));
         barrier = &*barrier_storage;
+        if (!split_.matches(threads, np)) split_.reset(threads, np);
+        if (tail_flags_count_ < threads) {
+          tail_flags_ = std::make_unique<detail::StepFlag[]>(threads);
+          tail_flags_count_ = threads;
+        }
+        for (std::size_t q = 0; q < threads; ++q) tail_flags_[q].reset();
       }
       if (threads > 1) {
         DEMPACK_OMP(omp barrier)
       }
       auto& P = particles_;
       const double dt = config_.dt;
-      const auto [b, e] = detail::thread_block(np);
+      auto [b, e] = split_.block(t);
       auto mark = Clock::now();
       const auto lap = [&](double& into) {
         if (!master) return;
@@ -160,7 +173,17 @@ class Simulation {
         into += std::chrono::duration<double>(now - mark).count();
         mark = now;
       };
-      slots_[t].deferred_end = deferred_end(b, e);
+      // This thread's work time between barriers, for the split.
+      const bool balancing = threads > 1 && config_.balance_every_steps > 0;
+      auto work_start = Clock::now();
+      const auto work_done = [&] {
+        if (balancing) split_.add_busy(t, std::chrono::duration<double>(Clock::now() - work_start).count());
+      };
+      const auto work_resumes = [&] {
+        if (balancing) work_start = Clock::now();
+      };
+      place_block(slots_[t], b, e);
+      const std::uint64_t first_step = steps_;   // steps_ is the master's to change
       bool drifted = false;   // this step's first half already done, at the end of the last step
       for (std::uint64_t s = 0; s < n; ++s) {
         // What decides a rebuild is read before the barrier: the thread that rebuilds changes it.
@@ -168,12 +191,13 @@ class Simulation {
         const double threshold = trigger_.threshold_squared();
         if (!drifted) {
           verlet_first_half(P, dt, b, e);
-          slots_[t].displacement = trigger_.max_displacement_squared(P.position, b, e);
+          slots_[t].displacement[s % 2] = trigger_.max_displacement_squared(P.position, b, e);
         }
+        work_done();
         barrier->arrive_and_wait();
         lap(timings().integration_seconds);
         double moved = 0;
-        for (std::size_t q = 0; q < threads; ++q) moved = std::max(moved, slots_[q].displacement);
+        for (std::size_t q = 0; q < threads; ++q) moved = std::max(moved, slots_[q].displacement[s % 2]);
         if (forced || !(moved <= threshold)) {
           if (master) {
             try {
@@ -187,17 +211,28 @@ class Simulation {
           }
           barrier->arrive_and_wait();
           if (failed) break;
-          slots_[t].deferred_end = deferred_end(b, e);
+          place_block(slots_[t], b, e);
           lap(timings().neighbor_seconds);
         }
-        // Rows [b, e) in chunks: the pairs of a chunk's rows, then the particles of the chunk whose
-        // pairs are all done (found by rows of this thread), to the end of the step while their
-        // data is in cache. The others (near b, with pairs found by the previous thread's rows)
-        // wait for the barrier.
+        const std::uint64_t step = first_step + s;   // the same in every thread
+        if (balancing && step > 0 && step % config_.balance_every_steps == 0) {
+          if (master) split_.rebalance();
+          barrier->arrive_and_wait();
+          std::tie(b, e) = split_.block(t);
+          place_block(slots_[t], b, e);
+        }
+        work_resumes();
+        // First the tail rows [tail, e), whose pairs the next threads' particles need, so that those
+        // threads wait for them as little as possible. Then rows [b, tail) in chunks: the pairs of
+        // a chunk's rows, then the particles of the chunk whose pairs are all done (found by rows
+        // of this thread), to the end of the step while their data is in cache. Last, once the
+        // tails of the threads before are done, the rest: the deferred particles [b, d) (with
+        // pairs found by other threads' rows) and the tail's particles.
         // A finished particle also takes the next step's half kick and drift at once (when there
         // is a next step in this run): the same operations in the same order, while it is in cache.
         ContactTally pair_tally, wall_tally;
         const std::size_t d = std::max(b, slots_[t].deferred_end);
+        const std::size_t tail = std::max(b, slots_[t].tail_begin);
         const bool next = s + 1 < n;
         // Only the last step of a run() is recorded: for_each_contact is called between runs, so
         // no report reads the records of any other step (and the stores cost a few percent).
@@ -218,12 +253,17 @@ class Simulation {
           }
           lap(timings().integration_seconds);
         };
-        for (std::size_t r0 = b; r0 < e; r0 += chunk_rows) {
-          const std::size_t r1 = std::min(e, r0 + chunk_rows);
+        const auto rows = [&](std::size_t r0, std::size_t r1) {
           pair_tally.merge(compute_pair_forces<Model, true>(P, pair_inputs(), history_.data(), records_.slot.data(),
                                                             pair_records, records_.active.data(),
                                                             reset_out_of_reach(), dt, list_.row_begin(r0),
                                                             list_.row_begin(r1)));
+        };
+        if (tail < e) rows(tail, e);
+        if (threads > 1) tail_flags_[t].publish(s + 1);
+        for (std::size_t r0 = b; r0 < tail; r0 += chunk_rows) {
+          const std::size_t r1 = std::min(tail, r0 + chunk_rows);
+          rows(r0, r1);
           const std::size_t from = std::max(r0, d);
           if (from < r1) {
             finish(from, r1);
@@ -231,13 +271,18 @@ class Simulation {
             lap(timings().pair_seconds);
           }
         }
-        barrier->arrive_and_wait();
-        lap(timings().pair_seconds);
-        if (b < d) finish(b, std::min(d, e));
+        if (b < d) {   // a row of an earlier thread found a pair of these
+          work_done();
+          for (std::size_t q = 0; q < t; ++q) tail_flags_[q].wait_for(s + 1);
+          work_resumes();
+          lap(timings().pair_seconds);
+          finish(b, std::min(d, tail));
+        }
+        if (tail < e) finish(tail, e);
         slots_[t].pairs = pair_tally;
         slots_[t].walls = wall_tally;
-        // Every thread read the displacements of this step before the last barrier.
-        if (next) slots_[t].displacement = moved_next;
+        // For the next step; a thread still in this one reads the other parity.
+        if (next) slots_[t].displacement[(s + 1) % 2] = moved_next;
         drifted = next;
         if (master) ++steps_;
       }
@@ -272,6 +317,9 @@ class Simulation {
   void request_rebuild() noexcept { rebuild_requested_ = true; }
 
   const SimulationDiagnostics& diagnostics() const noexcept { return diagnostics_; }
+  /// The particle blocks of the threads of the last run(): thread t had [b[t], b[t + 1]) (empty
+  /// before the first parallel run). With balancing on, they show how unequal the cores were.
+  const std::vector<std::size_t>& thread_blocks() const noexcept { return split_.bounds(); }
   void reset_timings() noexcept { diagnostics_.timings = SolverTimings{}; }
 
   /// The contact forces of the last step taken (before the first step: of the set-up evaluation),
@@ -358,11 +406,21 @@ class Simulation {
   static constexpr std::size_t parallel_threshold = 256;
 
   struct alignas(64) Slot {
-    double displacement = 0;
+    /// The largest squared displacement of the thread's particles, by step parity: written at the
+    /// end of a step for the next, while a slower thread may still read this step's.
+    double displacement[2] = {0, 0};
     std::size_t deferred_end = 0;
+    std::size_t tail_begin = 0;
     ContactTally pairs;
     ContactTally walls;
   };
+
+  /// The thread's block [b, e) in the current order: which of its particles wait for other
+  /// threads' rows (deferred_end), which of its rows other threads wait for (tail_begin).
+  void place_block(Slot& slot, std::size_t b, std::size_t e) const noexcept {
+    slot.deferred_end = deferred_end(b, e);
+    slot.tail_begin = tail_begin(b, e);
+  }
 
   /// Rows per chunk of the fused force loop (a few tens of kilobytes of pair data, in cache).
   static constexpr std::size_t chunk_rows = 256;
@@ -374,6 +432,14 @@ class Simulation {
     for (std::size_t q = b; q < e; ++q)
       if (first_row_[q] < b) d = q + 1;
     return d;
+  }
+
+  /// Start of the block [b, e)'s trailing rows that include every row with a pair of a particle
+  /// beyond e (another thread's); e if none. A row before it finds partners before e only.
+  std::size_t tail_begin(std::size_t b, std::size_t e) const noexcept {
+    std::size_t tail = e;
+    for (std::size_t q = e; q < first_row_.size(); ++q) tail = std::min<std::size_t>(tail, first_row_[q]);
+    return std::max(tail, b);
   }
 
   SolverTimings& timings() noexcept { return diagnostics_.timings; }
@@ -554,7 +620,7 @@ class Simulation {
   bool reset_out_of_reach() const noexcept { return !config_.options.keep_history_until_rebuild; }
 
   std::uint32_t param_index(std::uint16_t a, std::uint16_t b) const noexcept {
-    return static_cast<std::uint32_t>(a * table_.size() + b);
+    return static_cast<std::uint32_t>(table_.index(a, b));
   }
   PairInputs<Params> pair_inputs() const noexcept {
     return pairs_.inputs(list_, incidence_, table_.data(), table_.size() == 1);
@@ -632,6 +698,10 @@ class Simulation {
   ContactRecords records_;                     ///< the last evaluation, per contact
 
   std::vector<Slot> slots_;
+  detail::BlockSplit split_;   ///< the threads' blocks of particles and rows in run()
+  /// Per thread: the last step of the current run() whose tail rows are done.
+  std::unique_ptr<detail::StepFlag[]> tail_flags_;
+  std::size_t tail_flags_count_ = 0;
   SimulationDiagnostics diagnostics_;
   std::uint64_t steps_ = 0;
   bool rebuild_requested_ = false;
