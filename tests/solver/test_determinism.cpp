@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include <dempack/contact/models.hpp>
@@ -223,4 +224,38 @@ TEST_CASE("balancing the threads' blocks at every step moves the blocks, not the
     }
   }
   CHECK(moved);   // else this test did not test balancing
+}
+
+TEST_CASE("small simulations run inside a caller's parallel region, one per thread, as they run alone") {
+  // Below the team size a run stays on the calling thread; inside a caller's OpenMP region that
+  // thread's number in the caller's team must not be taken for one of the solver's own.
+  static_assert(std::is_copy_constructible_v<Simulation<HertzModel>>, "a Simulation can be copied");
+  const Material m = soft_material();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  BedSpec spec;
+  spec.count = 120;   // below the size at which the solver starts threads
+  spec.speed = 0.3;
+  SimulationConfig config;
+  config.dt = 4e-7;
+  std::vector<ParticleSystem> starts;
+  std::vector<std::uint64_t> alone;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    spec.seed = seed;
+    starts.push_back(random_bed(spec, box, m));
+    Simulation<HertzModel> sim({m}, 0, starts.back(), box, config);
+    sim.run(200);
+    alone.push_back(sim.state_checksum());
+  }
+  std::vector<std::uint64_t> inside(2, 0);
+  ThreadCount tc(2);
+#if defined(_OPENMP)
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+#endif
+  for (int k = 0; k < 2; ++k) {
+    Simulation<HertzModel> sim({m}, 0, starts[static_cast<std::size_t>(k)], box, config);
+    sim.run(100);
+    sim.run(100);
+    inside[static_cast<std::size_t>(k)] = sim.state_checksum();
+  }
+  CHECK(inside == alone);
 }

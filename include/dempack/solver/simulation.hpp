@@ -146,19 +146,17 @@ class Simulation {
     // barrier (detail::Barrier), not OpenMP's.
     detail::Barrier* barrier = nullptr;
     std::optional<detail::Barrier> barrier_storage;
-    const auto team_body = [&] {
-      const auto t = static_cast<std::size_t>(detail::thread_index());
+    // Per thread: the last step of this run whose tail rows are done.
+    std::unique_ptr<detail::StepFlag[]> tail_flags;
+    // Thread t of `threads`: passed in, because the small path runs outside any region of its own
+    // (possibly inside a caller's parallel region, whose thread numbers are not this team's).
+    const auto team_body = [&](std::size_t t, std::size_t threads) {
       const bool master = t == 0;
-      const std::size_t threads = static_cast<std::size_t>(detail::thread_count());
       if (master) {
         barrier_storage.emplace(static_cast<unsigned>(threads));
         barrier = &*barrier_storage;
         if (!split_.matches(threads, np)) split_.reset(threads, np);
-        if (tail_flags_count_ < threads) {
-          tail_flags_ = std::make_unique<detail::StepFlag[]>(threads);
-          tail_flags_count_ = threads;
-        }
-        for (std::size_t q = 0; q < threads; ++q) tail_flags_[q].reset();
+        tail_flags = std::make_unique<detail::StepFlag[]>(threads);
       }
       if (threads > 1) {
         DEMPACK_OMP(omp barrier)
@@ -260,7 +258,7 @@ class Simulation {
                                                             list_.row_begin(r1)));
         };
         if (tail < e) rows(tail, e);
-        if (threads > 1) tail_flags_[t].publish(s + 1);
+        if (threads > 1) tail_flags[t].publish(s + 1);
         for (std::size_t r0 = b; r0 < tail; r0 += chunk_rows) {
           const std::size_t r1 = std::min(tail, r0 + chunk_rows);
           rows(r0, r1);
@@ -271,14 +269,17 @@ class Simulation {
             lap(timings().pair_seconds);
           }
         }
+        // The tail's particles need no other thread unless the deferred ones reach into it.
+        const bool tail_deferred = d > tail;
+        if (!tail_deferred && tail < e) finish(tail, e);
         if (b < d) {   // a row of an earlier thread found a pair of these
           work_done();
-          for (std::size_t q = 0; q < t; ++q) tail_flags_[q].wait_for(s + 1);
+          for (std::size_t q = 0; q < t; ++q) tail_flags[q].wait_for(s + 1);
           work_resumes();
           lap(timings().pair_seconds);
           finish(b, std::min(d, tail));
         }
-        if (tail < e) finish(tail, e);
+        if (tail_deferred && tail < e) finish(tail, e);
         slots_[t].pairs = pair_tally;
         slots_[t].walls = wall_tally;
         // For the next step; a thread still in this one reads the other parity.
@@ -291,9 +292,9 @@ class Simulation {
     // `if (false)` region costs libgomp futex calls, which dominate a step of a two-sphere impact.
     if (parallel) {
       DEMPACK_OMP(omp parallel num_threads(team))
-      team_body();
+      team_body(static_cast<std::size_t>(detail::thread_index()), static_cast<std::size_t>(detail::thread_count()));
     } else {
-      team_body();
+      team_body(0, 1);
     }
     if (error) std::rethrow_exception(error);
     collect_tally(slots_);
@@ -318,7 +319,8 @@ class Simulation {
 
   const SimulationDiagnostics& diagnostics() const noexcept { return diagnostics_; }
   /// The particle blocks of the threads of the last run(): thread t had [b[t], b[t + 1]) (empty
-  /// before the first parallel run). With balancing on, they show how unequal the cores were.
+  /// before the first run; {0, n} after a run on one thread). With balancing on, they show how
+  /// unequal the cores were.
   const std::vector<std::size_t>& thread_blocks() const noexcept { return split_.bounds(); }
   void reset_timings() noexcept { diagnostics_.timings = SolverTimings{}; }
 
@@ -426,7 +428,7 @@ class Simulation {
   static constexpr std::size_t chunk_rows = 256;
 
   /// End of the block [b, e)'s leading particles with a pair found by a row before b (another
-  /// thread's): their forces are complete only after the barrier.
+  /// thread's): their forces are complete only once the earlier threads' tails are done.
   std::size_t deferred_end(std::size_t b, std::size_t e) const noexcept {
     std::size_t d = b;
     for (std::size_t q = b; q < e; ++q)
@@ -437,9 +439,7 @@ class Simulation {
   /// Start of the block [b, e)'s trailing rows that include every row with a pair of a particle
   /// beyond e (another thread's); e if none. A row before it finds partners before e only.
   std::size_t tail_begin(std::size_t b, std::size_t e) const noexcept {
-    std::size_t tail = e;
-    for (std::size_t q = e; q < first_row_.size(); ++q) tail = std::min<std::size_t>(tail, first_row_[q]);
-    return std::max(tail, b);
+    return std::max<std::size_t>(b, std::min<std::size_t>(e, first_row_from_[e]));
   }
 
   SolverTimings& timings() noexcept { return diagnostics_.timings; }
@@ -535,6 +535,9 @@ class Simulation {
       const std::uint32_t a = std::min(list_.i()[k], list_.j()[k]), c = std::max(list_.i()[k], list_.j()[k]);
       first_row_[c] = std::min(first_row_[c], a);
     }
+    first_row_from_.resize(p.size() + 1);
+    first_row_from_[p.size()] = static_cast<std::uint32_t>(p.size());
+    for (std::size_t q = p.size(); q-- > 0;) first_row_from_[q] = std::min(first_row_[q], first_row_from_[q + 1]);
     records_.reset_pairs(pairs);
     diagnostics_.listed_pairs = pairs;
   }
@@ -693,15 +696,14 @@ class Simulation {
   WallCache<Model> walls_;
   std::vector<History> history_;               ///< per listed pair
   std::vector<std::uint32_t> first_row_;        ///< per particle: the lowest row with one of its pairs
+  std::vector<std::uint32_t> first_row_from_;   ///< [q]: the lowest first_row_ of particles q..n-1; [n] = n
   std::vector<History> wall_history_;          ///< per wall per particle: w * N + q
   std::vector<std::uint8_t> wall_touched_;     ///< per particle: bit w = wall w's history is in use
   ContactRecords records_;                     ///< the last evaluation, per contact
 
   std::vector<Slot> slots_;
   detail::BlockSplit split_;   ///< the threads' blocks of particles and rows in run()
-  /// Per thread: the last step of the current run() whose tail rows are done.
-  std::unique_ptr<detail::StepFlag[]> tail_flags_;
-  std::size_t tail_flags_count_ = 0;
+
   SimulationDiagnostics diagnostics_;
   std::uint64_t steps_ = 0;
   bool rebuild_requested_ = false;

@@ -69,6 +69,7 @@ class BlockSplit {
   void reset(std::size_t threads, std::size_t n) {
     bounds_.resize(threads + 1);
     for (std::size_t t = 0; t <= threads; ++t) bounds_[t] = n * t / threads;
+    next_.resize(threads + 1);
     busy_.assign(threads, Busy{});
   }
 
@@ -85,6 +86,7 @@ class BlockSplit {
   /// block shrinks below a quarter of an equal share, so one bad interval cannot starve a thread.
   /// Called by one thread while the others wait.
   void rebalance() noexcept {
+    if (bounds_.empty()) return;
     const std::size_t threads = busy_.size(), n = bounds_.back();
     const std::size_t least = std::max<std::size_t>(1, n / (4 * std::max<std::size_t>(threads, 1)));
     double total = 0;
@@ -94,7 +96,8 @@ class BlockSplit {
       total += busy_[t].seconds;
     }
     if (usable) {
-      std::vector<std::size_t> next(bounds_);
+      std::vector<std::size_t>& next = next_;   // sized by reset(): nothing allocated here
+      next = bounds_;
       std::size_t t = 0;
       double before = 0;   // busy seconds of the blocks before t
       for (std::size_t k = 1; k < threads; ++k) {
@@ -109,7 +112,7 @@ class BlockSplit {
         next[k] = std::clamp(static_cast<std::size_t>(std::llround(moved)), next[k - 1] + least,
                              n - (threads - k) * least);
       }
-      bounds_ = std::move(next);
+      bounds_.swap(next);
     }
     for (auto& b : busy_) b.seconds = 0;
   }
@@ -119,6 +122,7 @@ class BlockSplit {
     double seconds = 0;
   };
   std::vector<std::size_t> bounds_;
+  std::vector<std::size_t> next_;
   std::vector<Busy> busy_;
 };
 
@@ -135,15 +139,18 @@ inline void relax() noexcept {
 /// thread after its wait_for(s) returns.
 class StepFlag {
  public:
-  void reset() noexcept { step_.store(0, std::memory_order_relaxed); }
+  /// Steps are counted modulo 2^32 (a 32-bit word is what the OS waits on directly); a reader
+  /// waiting for step s only ever sees s - 1 or s, because the publisher cannot get two steps
+  /// ahead of it (the barrier at the start of each step).
   void publish(std::uint64_t step) noexcept {
-    step_.store(step, std::memory_order_release);
+    step_.store(static_cast<std::uint32_t>(step), std::memory_order_release);
     step_.notify_all();
   }
   void wait_for(std::uint64_t step) const noexcept {
+    const auto want = static_cast<std::uint32_t>(step);
     for (unsigned spin = 0;; ++spin) {
-      const std::uint64_t seen = step_.load(std::memory_order_acquire);
-      if (seen >= step) return;
+      const std::uint32_t seen = step_.load(std::memory_order_acquire);
+      if (seen == want) return;
       if (spin < (1u << 11)) {
         relax();
       } else {
@@ -153,7 +160,7 @@ class StepFlag {
   }
 
  private:
-  alignas(64) std::atomic<std::uint64_t> step_{0};
+  alignas(64) std::atomic<std::uint32_t> step_{0};
 };
 
 /// A barrier for the threads of one parallel region that spins briefly, then sleeps (C++20
