@@ -298,10 +298,10 @@ int run_bench(const std::vector<std::string>& argv) {
   if (!(config.dt > 0)) throw InputError("--dt", a.text("--dt", ""), "must be > 0");
   if (model_options_set) config.options = scenario.model.contact_options();
   config.skin = a.number("--skin", 0.0);
+  if (config.skin < 0) throw InputError("--skin", a.text("--skin", ""), "must be >= 0 (0 = automatic)");
   const long balance = a.integer("--balance-every", static_cast<long>(config.balance_every_steps));
   if (balance < 0) throw InputError("--balance-every", a.text("--balance-every", ""), "must be >= 0 (0 = equal blocks)");
   config.balance_every_steps = static_cast<std::uint64_t>(balance);
-  if (config.skin < 0) throw InputError("--skin", a.text("--skin", ""), "must be >= 0 (0 = automatic)");
   std::optional<Box> box;
   if (a.has("--box")) {
     const auto v = a.numbers("--box", 6);

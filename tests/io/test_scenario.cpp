@@ -71,6 +71,16 @@ TEST_CASE("Scenario defaults are the paper's values (Tayeb et al. 2015, section 
   CHECK(s.run.gravity == 9.81);
   CHECK(s.run.stop_mean_speed == 1e-8);
   CHECK(s.run.max_time == 0.2);
+  // ... plus the settled-bed rule docs/STOPPING.md validates on this case, which Scenario{} lacks.
+  CHECK(s.run.stop_kinetic_energy_ratio == 1e-4);
+  CHECK(s.run.stop_unbalanced_force == 1e-3);
+  CHECK(s.run.stop_check_every_steps == 100000);
+  CHECK(s.run.stop_consecutive_checks == 3);
+  const Scenario bare{};
+  CHECK(bare.run.stop_kinetic_energy_ratio == 0);
+  CHECK(bare.run.stop_unbalanced_force == 0);
+  CHECK(bare.run.stop_mean_speed == 1e-8);
+  CHECK(bare.run.max_time == 0.2);
   CHECK_FALSE(s.run.allow_large_dt);
   CHECK(s.analysis.contact_factor == 1.01);
   CHECK(s.name == "paper");

@@ -2,7 +2,8 @@
 // A packing scenario: every parameter of a run, with the paper's values as defaults
 // (Tayeb et al. 2015: 4500 iron spheres, R = 75 um, 6 mm x 6 mm box, initial porosity 0.75,
 // dt = 1e-8 s, settled when the mean speed is below 1e-8 m/s, at most 0.2 s; the modified
-// Gran-Hertz-History model with sJKR + vdW cohesion). Scenario{} == Scenario::paper().
+// Gran-Hertz-History model with sJKR + vdW cohesion). Scenario::paper() adds the settled-bed rule
+// of docs/STOPPING.md to these (Scenario{} has the paper's rules only).
 //
 // The TOML form (parse_toml, to_toml, apply_override) has one section per member struct below and
 // the same snake_case key names; `name` is a top-level key. Unknown keys are rejected, naming them.
@@ -117,8 +118,17 @@ struct Scenario {
   OutputSettings output;
   AnalysisSettings analysis;
 
-  /// The paper's full case: 4500 monosized 75 um particles in the 6 mm x 6 mm box.
-  static Scenario paper() { return Scenario{}; }
+  /// The paper's full case: 4500 monosized 75 um particles in the 6 mm x 6 mm box, stopped when
+  /// the bed has settled by the rule docs/STOPPING.md validates on this case as well as on the
+  /// default one (at about t = 0.035-0.04 s, where porosity, coordination number and RDF peak equal
+  /// those at 0.2 s within the seed-to-seed spread), by the paper's mean speed below 1e-8 m/s,
+  /// or at the paper's 0.2 s. Scenario{} keeps the paper's two rules alone (speed and cap), which
+  /// a settled bed does not reach before the cap.
+  static Scenario paper() {
+    Scenario s;
+    apply_settled_rule(s);
+    return s;
+  }
 
   /// `dempack pack` without arguments: 1000 particles, the box side scaled by sqrt(1000 / 4500) so
   /// that the number per base area, hence the bed depth in diameters (same initial porosity),

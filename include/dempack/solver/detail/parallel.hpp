@@ -133,9 +133,32 @@ inline void relax() noexcept {
 #endif
 }
 
+/// About 80 us of spinning (2^11 pauses of ~40 ns on AMD Zen 2) before a waiting thread sleeps: a
+/// step of the dense 4500-particle bed takes ~200 us on two threads, and waking a sleeping thread
+/// costs tens of microseconds, so the imbalance of a phase is waited out spinning (with 5 us, two
+/// threads gave 1.77x one thread; with 80 us, 1.9x). A peer the scheduler has put aside costs at
+/// most this much before the thread sleeps.
+inline constexpr unsigned spin_limit = 1u << 11;
+
+/// Waits until done(word) holds: spins up to spin_limit times, then sleeps on the word (C++20
+/// atomic wait), waking at each change of it. The load acquires, so every write released into the
+/// word before the value that satisfied done is visible on return.
+template <class Word, class Done>
+void spin_then_wait(const std::atomic<Word>& word, Done done) noexcept {
+  for (unsigned spin = 0;; ++spin) {
+    const Word seen = word.load(std::memory_order_acquire);
+    if (done(seen)) return;
+    if (spin < spin_limit) {
+      relax();
+    } else {
+      word.wait(seen, std::memory_order_acquire);
+    }
+  }
+}
+
 /// A thread's progress through the steps of a run, for the threads that need a part of its work:
 /// it publishes step s once that part of step s is done, and a reader waits for it (spinning
-/// briefly, then sleeping, as Barrier does). Everything written before publish(s) is visible to a
+/// briefly, then sleeping: spin_then_wait). Everything written before publish(s) is visible to a
 /// thread after its wait_for(s) returns.
 class StepFlag {
  public:
@@ -148,15 +171,7 @@ class StepFlag {
   }
   void wait_for(std::uint64_t step) const noexcept {
     const auto want = static_cast<std::uint32_t>(step);
-    for (unsigned spin = 0;; ++spin) {
-      const std::uint32_t seen = step_.load(std::memory_order_acquire);
-      if (seen == want) return;
-      if (spin < (1u << 11)) {
-        relax();
-      } else {
-        step_.wait(seen, std::memory_order_acquire);
-      }
-    }
+    spin_then_wait(step_, [want](std::uint32_t seen) { return seen == want; });
   }
 
  private:
@@ -184,23 +199,10 @@ class Barrier {
       generation_.notify_all();
       return;
     }
-    for (unsigned spin = 0; generation_.load(std::memory_order_acquire) == generation; ++spin) {
-      if (spin < spin_limit) {
-        relax();
-      } else {
-        generation_.wait(generation, std::memory_order_acquire);
-      }
-    }
+    spin_then_wait(generation_, [generation](unsigned seen) { return seen != generation; });
   }
 
  private:
-  /// About 80 us of spinning (2^11 pauses of ~40 ns on AMD Zen 2) before sleeping: a step of the
-  /// dense 4500-particle bed takes ~200 us on two threads, and waking a sleeping thread costs tens
-  /// of microseconds, so the imbalance of a phase is waited out spinning (with 5 us, two threads
-  /// gave 1.77x one thread; with 80 us, 1.9x). A peer the scheduler has put aside costs at most this
-  /// much before the thread sleeps.
-  static constexpr unsigned spin_limit = 1u << 11;
-
   unsigned threads_;
   alignas(64) std::atomic<unsigned> arrived_{0};
   alignas(64) std::atomic<unsigned> generation_{0};
