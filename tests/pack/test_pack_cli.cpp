@@ -136,6 +136,29 @@ TEST_CASE("pack: --print-config prints the full scenario, which reads back to th
   CHECK(back.to_toml() == expected.to_toml());
 }
 
+TEST_CASE("pack: --preset paper and a scenario file stop at the settled-bed rule of docs/STOPPING.md") {
+  const fs::path dir = fresh_dir("paper_rule");
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.toml") << "[particles]\ncount = 4000\n";
+  for (const std::string& args : {std::string("--preset paper --print-config"), (dir / "s.toml").string() + " --print-config"}) {
+    CAPTURE(args);
+    const Result r = run(args);
+    REQUIRE(r.status == 0);
+    const dempack::Scenario s = dempack::Scenario::parse_toml(r.output, "printed");
+    CHECK(s.run.stop_kinetic_energy_ratio == 1e-4);
+    CHECK(s.run.stop_unbalanced_force == 1e-3);
+    CHECK(s.run.stop_consecutive_checks == 3);
+    CHECK(s.run.stop_mean_speed == 1e-8);   // the paper's own rule and cap stay
+    CHECK(s.run.max_time == 0.2);
+  }
+  // Both off: the paper's rules alone.
+  const Result off = run("--preset paper --set run.stop_kinetic_energy_ratio=0 --set run.stop_unbalanced_force=0 --print-config");
+  REQUIRE(off.status == 0);
+  const dempack::Scenario bare = dempack::Scenario::parse_toml(off.output, "printed");
+  CHECK(bare.run.stop_kinetic_energy_ratio == 0);
+  CHECK(bare.run.stop_unbalanced_force == 0);
+}
+
 TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an uninterrupted one") {
   const fs::path a = fresh_dir("whole"), b = fresh_dir("split");
   const Result whole = run(small_bed + " --out " + a.string());
