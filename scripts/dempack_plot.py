@@ -202,14 +202,15 @@ def t_quantile_975(df: int) -> float:
 
 
 def mean_and_ci(samples: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Mean over axis 0 and the 95% Student-t half-width (NaN for a single replicate)."""
-    k = samples.shape[0]
+    """Mean over axis 0 and the 95% Student-t half-width, each column over its own non-NaN values
+    (a bin outside one replicate's range has fewer); NaN where a column has fewer than 2."""
     with warnings.catch_warnings():  # all-NaN columns (bins outside a replicate's range) stay NaN quietly
         warnings.simplefilter("ignore", RuntimeWarning)
         mean = np.nanmean(samples, axis=0)
-        if k < 2:
-            return mean, np.full_like(mean, math.nan)
-        return mean, t_quantile_975(k - 1) * np.nanstd(samples, axis=0, ddof=1) / math.sqrt(k)
+        n = np.sum(~np.isnan(samples), axis=0)
+        t = np.array([t_quantile_975(int(c) - 1) for c in np.ravel(n)]).reshape(np.shape(n))
+        half = t * np.nanstd(samples, axis=0, ddof=1) / np.sqrt(np.maximum(n, 1))
+        return mean, np.where(n >= 2, half, math.nan)
 
 
 # ----------------------------------------------------------------------------- run folders

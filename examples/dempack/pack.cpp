@@ -27,6 +27,7 @@
 #include <dempack/analysis/from_simulation.hpp>
 #include <dempack/analysis/report.hpp>
 #include <dempack/contact/dispatch.hpp>
+#include <dempack/io/atomic_file.hpp>
 #include <dempack/io/checkpoint.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/scenario.hpp>
@@ -125,7 +126,8 @@ bool finished_run(const fs::path& dir) { return study::read_run(dir).has_value()
 /// Whether `name` is a file `dempack pack` writes (and may replace with --force).
 bool written_by_pack(const std::string& name) {
   static const std::set<std::string> fixed = {
-      "summary.json", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin", "checkpoint.bin.tmp",
+      "summary.json", "summary.json.tmp", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin",
+      "checkpoint.bin.tmp",
       "structure.csv", "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
       "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures"};
   if (fixed.count(name)) return true;
@@ -484,7 +486,8 @@ class PackRun {
     summary.set("state_checksum", std::string(checksum));
     if (!interrupted) summary.set("analysis", analysis::analyze_and_write(analysis::packing_from_simulation(sim_),
                                                                            analysis_options(s_), dir_));
-    std::ofstream(dir_ / "summary.json") << summary.dump() << "\n";
+    // Atomically: a study reads this file to tell a finished run, possibly while it is written.
+    io::write_file_atomically(dir_ / "summary.json", summary.dump() + "\n", "summary");
 
     if (interrupted) {
       std::cerr << "dempack pack: interrupted at step " << sim_.step_count() << "; checkpoint written. Continue with: "

@@ -144,7 +144,8 @@ TEST_CASE("pack: --preset paper and a scenario file stop at the settled-bed rule
     CAPTURE(args);
     const Result r = run(args);
     REQUIRE(r.status == 0);
-    const dempack::Scenario s = dempack::Scenario::parse_toml(r.output, "printed");
+    // Read back onto Scenario{}, which has no settled-bed rule: the printed values alone carry it.
+    const dempack::Scenario s = dempack::Scenario::parse_toml(r.output, "printed", dempack::Scenario{});
     CHECK(s.run.stop_kinetic_energy_ratio == 1e-4);
     CHECK(s.run.stop_unbalanced_force == 1e-3);
     CHECK(s.run.stop_consecutive_checks == 3);
@@ -154,7 +155,7 @@ TEST_CASE("pack: --preset paper and a scenario file stop at the settled-bed rule
   // Both off: the paper's rules alone.
   const Result off = run("--preset paper --set run.stop_kinetic_energy_ratio=0 --set run.stop_unbalanced_force=0 --print-config");
   REQUIRE(off.status == 0);
-  const dempack::Scenario bare = dempack::Scenario::parse_toml(off.output, "printed");
+  const dempack::Scenario bare = dempack::Scenario::parse_toml(off.output, "printed", dempack::Scenario::paper());
   CHECK(bare.run.stop_kinetic_energy_ratio == 0);
   CHECK(bare.run.stop_unbalanced_force == 0);
 }

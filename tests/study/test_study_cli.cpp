@@ -171,10 +171,11 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   CHECK(tables.find("Table 2:") != std::string::npos);
   CHECK(tables.find("Table 4:") != std::string::npos);
   CHECK(tables.find("Table 6:") != std::string::npos);
+  CHECK(tables.find("read as the mean force per contact") != std::string::npos);   // Table 6's second reading
   CHECK(tables.find("Table 3:") == std::string::npos);   // no Hooke run: no Hooke table
   CHECK(tables.find("(paper 0.615)") != std::string::npos);   // Table 2, 75 um monosized
 
-  for (const char* t : {"table_2.csv", "table_4.csv", "table_6.csv"}) {
+  for (const char* t : {"table_2.csv", "table_4.csv", "table_6.csv", "table_6_per_contact.csv"}) {
     CAPTURE(t);
     const auto rows = read_csv(dir / t);
     REQUIRE(rows.size() == 2);   // the radii that were run
@@ -187,6 +188,15 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   CHECK(phi < 0.95);
   CHECK(t2[0].at("porosity_cohesion_monosized_paper") == "0.615");
   CHECK(std::stod(t2[1].at("coordination_number_cohesion_gaussian")) >= 0);
+  // Both readings of Table 6 stand beside the paper's same printed value (75 um monosized, Hertz,
+  // cohesion: 1.91e-7 N).
+  for (const char* t : {"table_6.csv", "table_6_per_contact.csv"}) {
+    CAPTURE(t);
+    const auto t6 = read_csv(dir / t);
+    const std::string col = std::string(t) == "table_6.csv" ? "mean_net_force_N" : "mean_contact_force_N";
+    CHECK(t6[0].at(col + "_cohesion_monosized_paper") == "1.91e-07");
+    CHECK(std::stod(t6[0].at(col + "_cohesion_monosized")) > 0);
+  }
 
   const auto cells_csv = read_csv(dir / "cells.csv");
   CHECK(cells_csv.size() == 12 * 9);
@@ -290,4 +300,32 @@ TEST_CASE("study: interrupted and started again, it finishes with the same bits"
   CAPTURE(again.err);
   REQUIRE(again.status == 0);
   CHECK(results_without_timing("tiny_int") == results_without_timing("tiny_ref"));
+}
+
+TEST_CASE("study: a base scenario file relative to the study file is found again by --merge") {
+  // The shards' study.toml is read again from their own folders; a base path taken relative to
+  // the working directory would point nowhere from there.
+  for (const char* d : {"rel_study", "rel_s1", "rel_s2", "rel_merged"}) fs::remove_all(d);
+  fs::create_directories("rel_study");
+  std::ofstream("rel_study/base.toml") << "[particles]\ncount = 40\n[box]\nx = 0.6e-3\ny = 0.6e-3\n";
+  std::ofstream("rel_study/study.toml")
+      << "name = \"rel\"\nbase = \"base.toml\"\n"
+         "set = [\"run.gravity=2000\", \"run.max_time=0.0016\", \"output.snapshot_every_steps=0\", "
+         "\"output.progress_every_steps=40000\"]\n"
+         "[[axis]]\nname = \"model\"\nkey = \"model.normal\"\nvalues = [\"hertz\", \"hooke\"]\n";
+  for (int i = 1; i <= 2; ++i) {
+    const auto s = run_dempack("study", {"rel_study/study.toml", "--shard", std::to_string(i) + "/2", "--out",
+                                         "rel_s" + std::to_string(i), "--threads", "1", "--no-plots"});
+    CAPTURE(s.err);
+    REQUIRE(s.status == 0);
+  }
+  const std::string written = read_text("rel_s1/study.toml");
+  CHECK(written.find("base = \"" + fs::absolute("rel_study/base.toml").lexically_normal().string() + "\"") !=
+        std::string::npos);
+  const auto m = run_dempack("study", {"--merge", "rel_s1", "rel_s2", "--out", "rel_merged", "--no-plots"});
+  CAPTURE(m.err);
+  REQUIRE(m.status == 0);
+  const auto results = read_csv(fs::path("rel_merged") / "results.csv");
+  REQUIRE(results.size() == 2);
+  for (const auto& row : results) CHECK(row.at("status") == "finished");
 }

@@ -63,6 +63,25 @@ TEST_CASE("estimate: mean, sample standard deviation and the t interval, NaN lef
   CHECK(dempack::study::estimate({}).count == 0);
 }
 
+TEST_CASE("estimate: replicates equal to rounding have a zero interval, and no difference in CIs") {
+  // Three coordination numbers that agree to the last bits: not a spread of 1e-16.
+  const double z = 4.52;
+  const auto e = dempack::study::estimate({z, z * (1 + 1e-16), z});
+  CHECK(e.half_width == 0);
+  CHECK(std::isnan(dempack::study::detail::diff_over_ci(e, 4.0)));
+  const auto spread = dempack::study::estimate({4.4, 4.5, 4.6});
+  CHECK(dempack::study::detail::diff_over_ci(spread, 4.0) ==
+        doctest::Approx(0.5 / (4.302652730 * 0.1 / std::sqrt(3.0))));   // (mean - paper) / half-width
+}
+
+TEST_CASE("md_cell: a cell short of its replicates says how many it has") {
+  using dempack::study::detail::md_cell;
+  const auto two = dempack::study::estimate({0.44, 0.45});
+  CHECK(md_cell(two, 0.454, 3, 3).find("(n = 2/3)") != std::string::npos);
+  CHECK(md_cell(two, 0.454, 3, 2).find("(n = ") == std::string::npos);
+  CHECK(md_cell(dempack::study::estimate({}), 0.454, 3, 3).find("no finished run") == 0);
+}
+
 TEST_CASE("the embedded paper tables are data/paper_tables.csv, 180 values") {
   std::ifstream in(std::string(DEMPACK_SOURCE_DIR) + "/data/paper_tables.csv");
   std::stringstream ss;

@@ -14,7 +14,6 @@
 // or damaged one.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -23,8 +22,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <unistd.h>
-
+#include <dempack/io/atomic_file.hpp>
 #include <dempack/version.hpp>
 
 namespace dempack {
@@ -118,16 +116,7 @@ inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint
   head.write(detail::checkpoint_magic, detail::checkpoint_magic_size);
   detail::put(head, detail::fnv1a(bytes));
 
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write checkpoint " + tmp.string());
-  const std::string h = head.str();
-  const bool ok = std::fwrite(h.data(), 1, h.size(), f) == h.size() &&
-                  std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 &&
-                  ::fsync(::fileno(f)) == 0;
-  std::fclose(f);
-  if (!ok) throw std::runtime_error("writing checkpoint " + tmp.string() + " failed (disk full?)");
-  std::filesystem::rename(tmp, path);
+  io::write_file_atomically(path, head.str() + bytes, "checkpoint");
 }
 
 /// Reads and verifies a checkpoint. `expected_model`, when not empty, must equal the file's model.

@@ -101,7 +101,7 @@ struct Study {
   /// sJKR + vdW, Hooke with sJKR (a `--set model.normal=hooke` alone would keep sjkr+vdw).
   static Study paper_grid();
 
-  /// Parses a study file's text. Relative `base` paths are taken against `dir`. Unknown keys, a
+  /// Parses a study file's text. Relative `base` paths are taken against `dir`, and made absolute. Unknown keys, a
   /// wrong type or malformed TOML throw InputError naming the key. Call validate() afterwards.
   static Study parse_toml(std::string_view text, std::string_view source, const std::filesystem::path& dir);
   static Study parse_toml_file(const std::filesystem::path& path);
@@ -356,8 +356,10 @@ inline Study Study::parse_toml(std::string_view text, std::string_view source, c
   if (const toml::node* n = table.get("name")) s.name = detail::study_string(*n, "name");
   if (const toml::node* n = table.get("base")) {
     s.base = detail::study_string(*n, "base");
+    // Made absolute: the study folder's study.toml (to_toml) is read again from other folders
+    // (--merge of shards, a rerun from another working directory) and must name the same file.
     if (s.base != "paper" && s.base != "default" && std::filesystem::path(s.base).is_relative())
-      s.base = (dir / s.base).lexically_normal().string();
+      s.base = std::filesystem::absolute(dir / s.base).lexically_normal().string();
   }
   if (const toml::node* n = table.get("set")) s.set = detail::study_strings(*n, "set");
   if (const toml::node* n = table.get("replicates")) {

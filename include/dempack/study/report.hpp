@@ -238,7 +238,10 @@ struct PaperAxes {
 inline double paper_value_of(const Study& s, const PaperAxes& pa, const std::vector<std::size_t>& value,
                              std::string_view q) {
   if (!pa.complete()) return NAN;
-  std::string_view paper_q = q == "mean_net_force_N" ? "mean_net_contact_force_N" : q;
+  // Tables 6-7 are compared under two readings (paper_table_specs): the per-particle resultant
+  // and the per-contact force.
+  const bool table_6_7 = q == "mean_net_force_N" || q == "mean_contact_force_N";
+  std::string_view paper_q = table_6_7 ? "mean_net_contact_force_N" : q;
   const auto label = [&](std::size_t axis) -> const std::string& { return s.axes[axis].values[value[axis]].paper; };
   return paper_value(label(pa.im), label(pa.ic), label(pa.ir), label(pa.id), paper_q).value;
 }
@@ -300,8 +303,11 @@ inline std::vector<std::string> axis_labels(const Study& s, const std::vector<st
   return out;
 }
 
-/// (mean - paper) / CI half-width: how many CI half-widths dempack is from the paper.
-inline double diff_over_ci(const Estimate& e, double paper) { return (e.mean - paper) / e.half_width; }
+/// (mean - paper) / CI half-width: how many CI half-widths dempack is from the paper (negative:
+/// dempack lower). NaN where the interval is unknown (K = 1) or zero (replicates all equal).
+inline double diff_over_ci(const Estimate& e, double paper) {
+  return e.half_width > 0 ? (e.mean - paper) / e.half_width : NAN;
+}
 
 inline void write_info(const Study& s, std::size_t runs, std::size_t finished, const fs::path& dir) {
   CsvOut f(dir / "study_info.csv", "key,value");
@@ -383,13 +389,15 @@ inline void write_curves(const Study& s, const std::vector<StudyRun>& runs,
   }
 }
 
-/// A Markdown cell: dempack's value with its CI, the paper's, and their difference in CIs.
-inline std::string md_cell(const Estimate& e, double paper, int digits) {
-  std::string s = e.count == 0 ? "not run" : short_num(e.mean, digits);
+/// A Markdown cell: dempack's value with its CI, the paper's, and their difference in CIs; a cell
+/// with fewer than `replicates` values says how many it has (its t factor is larger).
+inline std::string md_cell(const Estimate& e, double paper, int digits, std::size_t replicates) {
+  std::string s = e.count == 0 ? "no finished run" : short_num(e.mean, digits);
   if (!std::isnan(e.half_width)) s += " ± " + short_num(e.half_width, 2);
+  if (e.count > 0 && e.count < replicates) s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
   if (!std::isnan(paper)) {
     s += " (paper " + short_num(paper, digits);
-    if (!std::isnan(e.half_width) && e.half_width > 0) s += "; " + short_num(diff_over_ci(e, paper), 2) + " CI";
+    if (const double d = diff_over_ci(e, paper); !std::isnan(d)) s += "; " + short_num(d, 2) + " CI";
     s += ")";
   }
   return s;
@@ -414,6 +422,7 @@ struct TableSpec {
   std::string model;                                     ///< model label
   std::vector<std::pair<std::string, std::string>> groups;  ///< (quantity, cohesion label)
   std::string title, tag;
+  std::string reading;   ///< "" or a second reading of the same paper table ("per_contact")
 };
 
 inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
@@ -431,14 +440,21 @@ inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
     const std::string model_name = hertz ? "the modified Gran-Hertz-History model" : "Gran-Hooke-History model";
     for (const auto& c : cohesive)
       specs.push_back({hertz ? 2 : 3, m.label, {{"porosity", c}, {"coordination_number", c}},
-                       "Porosity and coordination number for " + model_name + " (cohesion: " + c + ")", c});
+                       "Porosity and coordination number for " + model_name + " (cohesion: " + c + ")", c, ""});
     for (const auto& c : none)
       specs.push_back({hertz ? 4 : 5, m.label, {{"porosity", c}, {"coordination_number", c}},
-                       "Porosity and coordination number for " + model_name + " without cohesion", c});
+                       "Porosity and coordination number for " + model_name + " without cohesion", c, ""});
+    // Two readings of "magnitude of mean net contact force" (analysis/forces.hpp): the words say the
+    // per-particle resultant, which in a settled bed balances the weight (about m g); the printed
+    // values (1.4 m g at 75 um rising to 4.1 m g at 120 um) have the size of a contact's force.
     for (const auto& c : cohesive)
-      for (const auto& n : none)
+      for (const auto& n : none) {
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_net_force_N", c}, {"mean_net_force_N", n}},
-                         "Magnitude of mean net contact force (N) for " + model_name + " (cohesion: " + c + ")", c});
+                         "Magnitude of mean net contact force (N) for " + model_name + " (cohesion: " + c + ")", c, ""});
+        specs.push_back({hertz ? 6 : 7, m.label, {{"mean_contact_force_N", c}, {"mean_contact_force_N", n}},
+                         "The same table read as the mean force per contact (N), " + model_name + " (cohesion: " + c + ")",
+                         c, "per_contact"});
+      }
   }
   return specs;
 }
@@ -473,12 +489,19 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
     if (!any) continue;
     const bool two_conditions = t.groups[0].second != t.groups[1].second;
     const std::string csv_name = "table_" + std::to_string(t.number) +
-                                 (t.tag == "cohesion" || t.tag == "none" ? "" : "_" + t.tag) + ".csv";
+                                 (t.tag == "cohesion" || t.tag == "none" ? "" : "_" + t.tag) +
+                                 (t.reading.empty() ? "" : "_" + t.reading) + ".csv";
     md << "\n### Table " << t.number << ": " << t.title << "\n\n";
     if (t.groups[0].first == "porosity")
       md << "Porosity: " << quantities()[0].definition << ". Coordination number: " << quantities()[1].definition;
+    else if (t.reading.empty())
+      md << "Net force: " << quantities()[quantity_index(t.groups[0].first)].definition
+         << ". In a settled bed this resultant balances the particle's weight, so it is about m g (1.36e-7 N for a "
+            "75 um iron sphere) whatever the packing; the paper's values are 1.4 to 4.1 m g, the size of a contact's "
+            "force, which the next table compares";
     else
-      md << "Net force: " << quantities()[2].definition;
+      md << "Force per contact: " << quantities()[quantity_index(t.groups[0].first)].definition
+         << "; the paper's Table " << t.number << " values beside it";
     md << ". Other definitions: cells.csv and definitions.csv. CSV: " << csv_name << ".\n\n";
     std::string csv_header = "radius";
     md << "| Radius (" << (pa.radius->unit.empty() ? "label" : pa.radius->unit) << ") |";
@@ -504,7 +527,7 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
           const Cell* c = rows[r][k];
           const Estimate e = c ? c->estimate[qi] : Estimate{};
           const double paper = paper_value_of(s, pa, point(r, d, group.second), group.first);
-          line.append(" ").append(md_cell(e, paper, 3)).append(" |");
+          line.append(" ").append(md_cell(e, paper, 3, s.replicates)).append(" |");
           csv_row.insert(csv_row.end(), {num(e.mean), num(e.half_width), num(paper), num(diff_over_ci(e, paper))});
         }
       }
@@ -524,7 +547,7 @@ inline void write_generic_tables(const Study& s, const std::vector<Cell>& cells,
     for (const Cell& c : cells) {
       md << "|";
       for (auto& l : axis_labels(s, c.value)) md << " " << l << " |";
-      md << " " << md_cell(c.estimate[q], c.paper[q], 4) << " |\n";
+      md << " " << md_cell(c.estimate[q], c.paper[q], 4, s.replicates) << " |\n";
     }
   }
 }
@@ -567,7 +590,11 @@ inline void write_report(const Study& s, const std::vector<StudyRun>& runs,
   if (!s.physics_note.empty()) md << "**" << s.physics_note << ".**\n\n";
   md << finished << " of " << runs.size() << " runs finished; K = " << s.replicates
      << " replicate(s) per cell; values are means" << (s.replicates > 1 ? " ± the 95% CI half-width (Student t over replicates)" : "")
-     << "; \"paper\" is Tayeb et al. 2015 as printed" << (s.replicates > 1 ? ", and the difference is in CI half-widths" : "")
+     << "; \"paper\" is Tayeb et al. 2015 as printed"
+     << (s.replicates > 1 ? ", and the difference is (dempack - paper) / CI half-width (negative: dempack lower). "
+                            "The paper's value is one run, which carries a run's own seed-to-seed noise: against it, a "
+                            "difference up to sqrt(K + 1) half-widths (t s sqrt(1 + 1/K); 2 at K = 3) is within that noise"
+                          : "")
      << ".\n";
   const PaperAxes pa(s);
   if (pa.complete()) detail::write_paper_tables(s, pa, cells, md, dir);

@@ -26,7 +26,8 @@ inline double student_t_975(std::size_t dof) {
 }
 
 /// Mean and 95% confidence interval of replicate values. With one value (or none) the interval is
-/// unknown: half_width is NaN, which reports print as an empty cell.
+/// unknown: half_width is NaN, which reports print as an empty cell. Replicates that agree to
+/// 1e-12 of their mean give a zero half-width.
 struct Estimate {
   std::size_t count = 0;
   double mean = NAN;
@@ -51,6 +52,9 @@ inline Estimate estimate(const std::vector<double>& values) {
   for (double v : values)
     if (!std::isnan(v)) ss += (v - e.mean) * (v - e.mean);
   e.std_dev = std::sqrt(ss / static_cast<double>(e.count - 1));
+  // Replicates equal to rounding (a coordination number that repeats exactly, an RDF peak in the
+  // same bin) have no spread, not one of 1e-16: a difference in such "CIs" would mean nothing.
+  if (e.std_dev <= 1e-12 * std::abs(e.mean)) e.std_dev = 0;
   e.half_width = student_t_975(e.count - 1) * e.std_dev / std::sqrt(static_cast<double>(e.count));
   return e;
 }
