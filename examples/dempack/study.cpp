@@ -379,6 +379,8 @@ void report(const Study& study, const std::vector<StudyRun>& runs, const std::ve
   std::size_t finished = 0;
   for (const auto& r : records) finished += r.has_value();
   std::cerr << "dempack study: report of " << finished << " of " << runs.size() << " runs in " << out.string() << "/\n";
+  if (const std::string older = study::detail::older_analyses(runs, records); !older.empty())
+    std::cerr << "dempack study: warning: " << older << "\n";
   if (plots && finished > 0) make_figures("study", out);
   std::cout << (out / "tables.md").string() << "\n";
 }

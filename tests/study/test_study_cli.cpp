@@ -165,6 +165,7 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   CAPTURE(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.err.find("12 of 60 runs selected") != std::string::npos);
+  CHECK(r.err.find("older dempack") == std::string::npos);   // new runs carry the current analysis version
 
   const std::string tables = read_text((dir / "tables.md").string());
   CHECK(tables.find("not the paper's physics") != std::string::npos);

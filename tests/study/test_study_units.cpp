@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <dempack/io/json.hpp>
 #include <dempack/io/study.hpp>
@@ -72,6 +74,20 @@ TEST_CASE("estimate: replicates equal to rounding have a zero interval, and no d
   const auto spread = dempack::study::estimate({4.4, 4.5, 4.6});
   CHECK(dempack::study::detail::diff_over_ci(spread, 4.0) ==
         doctest::Approx(0.5 / (4.302652730 * 0.1 / std::sqrt(3.0))));   // (mean - paper) / half-width
+}
+
+TEST_CASE("the report names the finished runs analysed by an older dempack") {
+  const auto runs = Study::paper_grid().runs();
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  records[0] = dempack::study::RunRecord{};   // no "version" in its analysis: version 1
+  records[1] = dempack::study::RunRecord{};
+  records[1]->analysis_version = dempack::analysis::analysis_version;
+  const std::string warning = dempack::study::detail::older_analyses(runs, records);
+  CHECK(warning.find("1 finished run(s)") == 0);
+  CHECK(warning.find(runs[0].folder) != std::string::npos);
+  CHECK(warning.find(runs[1].folder) == std::string::npos);
+  records[0].reset();   // unfinished runs are not records
+  CHECK(dempack::study::detail::older_analyses(runs, records).empty());
 }
 
 TEST_CASE("md_cell: a cell short of its replicates says how many it has") {

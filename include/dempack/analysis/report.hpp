@@ -21,6 +21,7 @@
 #include <type_traits>
 #include <vector>
 
+#include <dempack/analysis/analysis_version.hpp>
 #include <dempack/analysis/coordination.hpp>
 #include <dempack/analysis/forces.hpp>
 #include <dempack/analysis/packing.hpp>
@@ -157,6 +158,7 @@ inline json::Value to_json(const AnalysisResult& a, const Packing& p, const std:
   const AnalysisOptions& o = a.options;
   const double d = a.mean_diameter;
   Value out = Object{};
+  out.set("version", analysis_version);
   out.set("particles", a.particles);
   out.set("box", detail::box_json(p.box));
   out.set("diameter", Object{{"mean_m", d}, {"min_m", a.min_diameter}, {"max_m", a.max_diameter}});

@@ -25,6 +25,7 @@
 #include <string_view>
 #include <vector>
 
+#include <dempack/analysis/analysis_version.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/study.hpp>
 #include <dempack/study/paper_tables.hpp>
@@ -76,6 +77,7 @@ struct RunRecord {
   std::string stop_reason;
   std::string state_checksum;
   double particles = NAN, steps = NAN, simulated_time = NAN, wall_seconds = NAN, final_mean_speed = NAN;
+  int analysis_version = 1;                          ///< analysis::analysis_version of the run's analysis
   std::vector<double> values;                        ///< parallel to quantities()
   std::vector<std::pair<double, double>> rdf;        ///< r / d, g
   std::vector<ForceBin> forces;
@@ -198,6 +200,7 @@ inline std::optional<RunRecord> read_run(const fs::path& dir) {
   r.wall_seconds = number("wall_seconds");
   r.final_mean_speed = number("final_mean_speed");
   if (const json::Value* c = s.find("state_checksum"); c && c->is_string()) r.state_checksum = c->string();
+  if (const json::Value* v = analysis->find("version"); v && v->is_number()) r.analysis_version = static_cast<int>(v->number());
   for (const Quantity& q : quantities()) {
     const json::Value* v = analysis->find_path(q.path);
     r.values.push_back(v && v->is_number() ? v->number() : NAN);
@@ -569,6 +572,24 @@ inline std::string fix_separators(const std::string& text) {
   return out;
 }
 
+/// A warning naming the finished runs analysed by an older dempack ("" if none): their quantities
+/// may mean something else (version 1: net forces without cohesion across gaps).
+inline std::string older_analyses(const std::vector<StudyRun>& runs, const std::vector<std::optional<RunRecord>>& records) {
+  std::string names;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    if (records[k] && records[k]->analysis_version != analysis::analysis_version) {
+      if (n++ < 5) names += (names.empty() ? "" : ", ") + runs[k].folder;
+    }
+  if (n == 0) return "";
+  return std::to_string(n) + " finished run(s) were analysed by an older dempack (analysis version other than " +
+         std::to_string(analysis::analysis_version) + ", or none: runs analysed before 2026-12-18 do not record it): " +
+         names + (n > 5 ? ", ..." : "") +
+         ". Runs analysed before commit 021c2f2 (2026-12-16) left cohesion across gaps out of a particle's net "
+         "force, so their mean_net_force_N differs in van der Waals cells; rerun those (remove their folders) before "
+         "comparing that quantity";
+}
+
 }  // namespace detail
 
 /// Writes every report file of the study into `dir`. `runs` are all the study's runs, `records`
@@ -596,6 +617,7 @@ inline void write_report(const Study& s, const std::vector<StudyRun>& runs,
                             "difference up to sqrt(K + 1) half-widths (t s sqrt(1 + 1/K); 2 at K = 3) is within that noise"
                           : "")
      << ".\n";
+  if (const std::string older = detail::older_analyses(runs, records); !older.empty()) md << "\n**" << older << "**\n";
   const PaperAxes pa(s);
   if (pa.complete()) detail::write_paper_tables(s, pa, cells, md, dir);
   else detail::write_generic_tables(s, cells, md);
