@@ -592,7 +592,11 @@ def plot_quantity_paper(s: Study, quantity: str, stem: str, written: list[Path])
                         f"{s.shown('distribution', dd)}, {s.shown('cohesion', cc)}")
         ax.set_title(f"{panel_letter(p)} {s.shown('model', m)}", loc="left")
         ax.set_xlabel("particle radius (um)")
-        ax.set_xticks(sorted({radius_um(s, r) for r in rad.labels}))
+        ticks = sorted({radius_um(s, r) for r in rad.labels})
+        ax.set_xticks(ticks)
+        # Every panel spans the whole radius axis, however few of its cells have run.
+        pad = 0.06 * (ticks[-1] - ticks[0]) if len(ticks) > 1 else 1.0
+        ax.set_xlim(ticks[0] - pad, ticks[-1] + pad)
     axs[0][0].set_ylabel(quantity_label(quantity))
     paper_marker_legend(axs[0][-1])
     # One legend for all panels: a line missing from the last panel still gets its entry.

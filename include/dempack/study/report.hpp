@@ -13,6 +13,7 @@
 //   curves_force.csv  <axes>,replicate,kind,f_lo_N,f_hi_N,f_mid_over_mean,count,probability_density_per_N
 //   tables.md         Tables 2-7 in the paper's layout (studies with the paper's four axes), or one
 //                     table per quantity; table_<N>[_<condition>].csv the same in CSV
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -430,6 +431,7 @@ struct TableSpec {
 
 inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
   std::vector<TableSpec> specs;
+  const auto with = [](const std::string& c) { return c == "cohesion" ? std::string(" with cohesion") : " (cohesion: " + c + ")"; };
   const auto labels_with_paper = [&](std::string_view paper) {
     std::vector<std::string> out;
     for (const auto& v : pa.cohesion->values)
@@ -443,7 +445,7 @@ inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
     const std::string model_name = hertz ? "the modified Gran-Hertz-History model" : "Gran-Hooke-History model";
     for (const auto& c : cohesive)
       specs.push_back({hertz ? 2 : 3, m.label, {{"porosity", c}, {"coordination_number", c}},
-                       "Porosity and coordination number for " + model_name + " (cohesion: " + c + ")", c, ""});
+                       "Porosity and coordination number for " + model_name + with(c), c, ""});
     for (const auto& c : none)
       specs.push_back({hertz ? 4 : 5, m.label, {{"porosity", c}, {"coordination_number", c}},
                        "Porosity and coordination number for " + model_name + " without cohesion", c, ""});
@@ -453,12 +455,14 @@ inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
     for (const auto& c : cohesive)
       for (const auto& n : none) {
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_net_force_N", c}, {"mean_net_force_N", n}},
-                         "Magnitude of mean net contact force (N) for " + model_name + " (cohesion: " + c + ")", c, ""});
+                         "Magnitude of mean net contact force (N) for " + model_name + with(c), c, ""});
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_contact_force_N", c}, {"mean_contact_force_N", n}},
-                         "The same table read as the mean force per contact (N), " + model_name + " (cohesion: " + c + ")",
+                         "The same table read as the mean force per contact (N), " + model_name + with(c),
                          c, "per_contact"});
       }
   }
+  // In the paper's order, 2 to 7 (each model's tables were gathered together above).
+  std::stable_sort(specs.begin(), specs.end(), [](const TableSpec& a, const TableSpec& b) { return a.number < b.number; });
   return specs;
 }
 
@@ -501,7 +505,11 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
       md << "Net force: " << quantities()[quantity_index(t.groups[0].first)].definition
          << ". In a settled bed this resultant balances the particle's weight, so it is about m g (1.36e-7 N for a "
             "75 um iron sphere) whatever the packing; the paper's values are 1.4 to 4.1 m g, the size of a contact's "
-            "force, which the next table compares";
+            "force, which the next table compares"
+         << (t.number == 6 ? ". The paper's 2.20e-6 N (75 um, Gaussian, cohesion) is ten times its neighbours "
+                             "(2.25e-7 without cohesion, 2.23e-7 in Table 7): probably a misprint of 2.20e-7, shown "
+                             "as printed"
+                           : "");
     else
       md << "Force per contact: " << quantities()[quantity_index(t.groups[0].first)].definition
          << "; the paper's Table " << t.number << " values beside it";
@@ -597,6 +605,11 @@ inline std::string older_analyses(const std::vector<StudyRun>& runs, const std::
 inline void write_report(const Study& s, const std::vector<StudyRun>& runs,
                          const std::vector<std::optional<RunRecord>>& records, const fs::path& dir) {
   fs::create_directories(dir);
+  // Tables of an earlier report whose cells are all gone would otherwise stay, stale.
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("table_", 0) == 0 && e.path().extension() == ".csv") fs::remove(e.path());
+  }
   std::size_t finished = 0;
   for (const auto& r : records) finished += r.has_value();
   const std::vector<Cell> cells = make_cells(s, runs, records);
