@@ -454,11 +454,13 @@ inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
     // values (1.4 m g at 75 um rising to 4.1 m g at 120 um) have the size of a contact's force.
     for (const auto& c : cohesive)
       for (const auto& n : none) {
+        // One file per (cohesive, non-cohesive) pair of conditions: named by both when there are several.
+        const std::string tag = none.size() > 1 ? c + "_" + n : c;
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_net_force_N", c}, {"mean_net_force_N", n}},
-                         "Magnitude of mean net contact force (N) for " + model_name + with(c), c, ""});
+                         "Magnitude of mean net contact force (N) for " + model_name + with(c), tag, ""});
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_contact_force_N", c}, {"mean_contact_force_N", n}},
                          "The same table read as the mean force per contact (N), " + model_name + with(c),
-                         c, "per_contact"});
+                         tag, "per_contact"});
       }
   }
   // In the paper's order, 2 to 7 (each model's tables were gathered together above).
