@@ -101,8 +101,9 @@ struct Study {
   /// sJKR + vdW, Hooke with sJKR (a `--set model.normal=hooke` alone would keep sjkr+vdw).
   static Study paper_grid();
 
-  /// Parses a study file's text. Relative `base` paths are taken against `dir`, and made absolute. Unknown keys, a
-  /// wrong type or malformed TOML throw InputError naming the key. Call validate() afterwards.
+  /// Parses a study file's text. Relative `base` paths are taken against `dir`, and made absolute.
+  /// Unknown keys, a wrong type or malformed TOML throw InputError naming the key. Call validate()
+  /// afterwards.
   static Study parse_toml(std::string_view text, std::string_view source, const std::filesystem::path& dir);
   static Study parse_toml_file(const std::filesystem::path& path);
   /// The effective study in the same form; parse_toml of it gives back the same study.

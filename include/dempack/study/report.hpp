@@ -201,7 +201,8 @@ inline std::optional<RunRecord> read_run(const fs::path& dir) {
   r.wall_seconds = number("wall_seconds");
   r.final_mean_speed = number("final_mean_speed");
   if (const json::Value* c = s.find("state_checksum"); c && c->is_string()) r.state_checksum = c->string();
-  if (const json::Value* v = analysis->find("version"); v && v->is_number()) r.analysis_version = static_cast<int>(v->number());
+  if (const json::Value* v = analysis->find("version"); v && v->is_number())
+    r.analysis_version = static_cast<int>(v->number());
   for (const Quantity& q : quantities()) {
     const json::Value* v = analysis->find_path(q.path);
     r.values.push_back(v && v->is_number() ? v->number() : NAN);
@@ -398,7 +399,8 @@ inline void write_curves(const Study& s, const std::vector<StudyRun>& runs,
 inline std::string md_cell(const Estimate& e, double paper, int digits, std::size_t replicates) {
   std::string s = e.count == 0 ? "no finished run" : short_num(e.mean, digits);
   if (!std::isnan(e.half_width)) s += " ± " + short_num(e.half_width, 2);
-  if (e.count > 0 && e.count < replicates) s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
+  if (e.count > 0 && e.count < replicates)
+    s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
   if (!std::isnan(paper)) {
     s += " (paper " + short_num(paper, digits);
     if (const double d = diff_over_ci(e, paper); !std::isnan(d)) s += "; " + short_num(d, 2) + " CI";
@@ -431,7 +433,9 @@ struct TableSpec {
 
 inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
   std::vector<TableSpec> specs;
-  const auto with = [](const std::string& c) { return c == "cohesion" ? std::string(" with cohesion") : " (cohesion: " + c + ")"; };
+  const auto with = [](const std::string& c) {
+    return c == "cohesion" ? std::string(" with cohesion") : " (cohesion: " + c + ")";
+  };
   const auto labels_with_paper = [&](std::string_view paper) {
     std::vector<std::string> out;
     for (const auto& v : pa.cohesion->values)
@@ -464,7 +468,8 @@ inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
       }
   }
   // In the paper's order, 2 to 7 (each model's tables were gathered together above).
-  std::stable_sort(specs.begin(), specs.end(), [](const TableSpec& a, const TableSpec& b) { return a.number < b.number; });
+  std::stable_sort(specs.begin(), specs.end(),
+                   [](const TableSpec& a, const TableSpec& b) { return a.number < b.number; });
   return specs;
 }
 
@@ -584,7 +589,8 @@ inline std::string fix_separators(const std::string& text) {
 
 /// A warning naming the finished runs analysed by an older dempack ("" if none): their quantities
 /// may mean something else (version 1: net forces without cohesion across gaps).
-inline std::string older_analyses(const std::vector<StudyRun>& runs, const std::vector<std::optional<RunRecord>>& records) {
+inline std::string older_analyses(const std::vector<StudyRun>& runs,
+                                  const std::vector<std::optional<RunRecord>>& records) {
   std::string names;
   std::size_t n = 0;
   for (std::size_t k = 0; k < runs.size(); ++k)
