@@ -6,7 +6,8 @@
 //   -> every run's scenario built and validated, before any work
 //   -> the selected runs (--only, --shard) not yet finished: K at a time (--jobs), each a child
 //      `dempack pack` process with its share of the cores; unfinished runs resume from their
-//      checkpoints, finished ones are skipped
+//      checkpoints, finished ones are skipped; one whose scenario.toml says it was made otherwise
+//      than the study defines it now is refused before any work (and left out of a report)
 //   -> the report of every finished run in the folder; --merge builds it from several folders
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -197,6 +198,40 @@ RunState state_of(const fs::path& folder) {
   return RunState::fresh;
 }
 
+/// How the run in `folder` was made otherwise than the study defines it now: the parameters of
+/// its scenario.toml that differ (result_differences), or why it cannot be read. Empty when it
+/// matches or the folder holds no run yet. A record made by another dempack (whose defaults or
+/// presets have changed since) or edited by hand would otherwise be reported as this study's.
+std::vector<std::string> made_otherwise(const StudyRun& r, const fs::path& folder) {
+  if (state_of(folder) == RunState::fresh) return {};
+  const fs::path file = folder / "scenario.toml";
+  if (!fs::exists(file)) return {"no scenario.toml to compare with"};
+  try {
+    return result_differences(r.scenario, Scenario::parse_toml_file(file, Scenario{}));
+  } catch (const std::exception& e) {
+    return {std::string("its scenario.toml cannot be read: ") + e.what()};
+  }
+}
+
+std::string differences_text(const std::vector<std::string>& diffs) {
+  std::string t = diffs.front();
+  if (diffs.size() > 1) t += " and " + std::to_string(diffs.size() - 1) + " other parameter(s)";
+  return t;
+}
+
+/// Refuses, before any run, a finished or started run that was made otherwise than the study
+/// defines it: resuming or reusing it would mix two definitions in one cell.
+void check_records(const std::vector<const StudyRun*>& runs, const fs::path& dir) {
+  for (const StudyRun* r : runs) {
+    const fs::path folder = dir / "scenarios" / r->folder;
+    if (const auto diffs = made_otherwise(*r, folder); !diffs.empty())
+      throw InputError("scenario", folder.string(),
+                       "was run with " + differences_text(diffs) +
+                           ", not as this study defines it (another dempack version, or an edited scenario.toml): "
+                           "remove the folder to run it again, or choose another --out");
+  }
+}
+
 struct Child {
   const StudyRun* run;
   pid_t pid;
@@ -362,8 +397,14 @@ std::vector<std::optional<study::RunRecord>> gather(const std::vector<StudyRun>&
   std::vector<std::optional<study::RunRecord>> records(runs.size());
   for (std::size_t k = 0; k < runs.size(); ++k)
     for (const fs::path& d : dirs) {
-      auto r = study::read_run(d / "scenarios" / runs[k].folder);
+      const fs::path folder = d / "scenarios" / runs[k].folder;
+      auto r = study::read_run(folder);
       if (!r) continue;
+      if (const auto diffs = made_otherwise(runs[k], folder); !diffs.empty()) {
+        std::cerr << "dempack study: warning: " << folder.string() << " was run with " << differences_text(diffs)
+                  << ", not as this study defines it; it is left out of the report\n";
+        continue;
+      }
       if (records[k] && records[k]->state_checksum != r->state_checksum)
         std::cerr << "dempack study: warning: " << runs[k].folder << " differs between folders (state checksum "
                   << records[k]->state_checksum << " vs " << r->state_checksum << "); the first is reported\n";
@@ -438,6 +479,7 @@ int run_study(const std::vector<std::string>& argv) {
   require(threads >= 1 && threads <= 4096, "--threads", static_cast<double>(threads), "must be in [1, 4096]");
   if (!a.has("--report")) check_runs(chosen);
   claim_folder(study, dir);
+  if (!a.has("--report")) check_records(chosen, dir);
 
   std::vector<const StudyRun*> todo;
   std::size_t already = 0;

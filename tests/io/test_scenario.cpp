@@ -141,6 +141,28 @@ TEST_CASE("to_toml round-trips through parse_toml exactly") {
   CHECK(Scenario::parse_toml(s.to_toml(), "x", Scenario::paper()).to_toml() == s.to_toml());
 }
 
+TEST_CASE("result_differences: every parameter that changes a run, not its name, threads or output") {
+  const Scenario expected = Scenario::reduced_default();
+  Scenario found = expected;
+  found.name = "another";
+  found.run.threads = 7;
+  found.output.out_dir = "elsewhere";
+  found.output.checkpoint_every_steps = 12345;
+  CHECK(result_differences(expected, found).empty());
+  found.material.friction = 0.5;
+  found.run.stop_check_every_steps = 50000;
+  found.analysis.contact_factor = 1.02;
+  const auto d = result_differences(expected, found);
+  REQUIRE(d.size() == 3);
+  CHECK(d[0] == "material.friction = 0.5 (expected 0.42)");
+  CHECK(contains(d[1], "run.stop_check_every_steps = 50000"));
+  CHECK(contains(d[2], "analysis.contact_factor = 1.02"));
+  // Below the printed digits, too: the comparison is of the exact round-trip text.
+  found = expected;
+  found.particles.mean_radius = std::nextafter(expected.particles.mean_radius, 1.0);
+  CHECK(result_differences(expected, found).size() == 1);
+}
+
 TEST_CASE("parse_toml: omitted keys keep the base's values, integers are accepted for floats") {
   const Scenario s = Scenario::parse_toml("name = \"mine\"\n[particles]\ncount = 200\n[run]\ngravity = 10\n",
                                           "f", Scenario::reduced_default());

@@ -330,3 +330,47 @@ TEST_CASE("study: a base scenario file relative to the study file is found again
   REQUIRE(results.size() == 2);
   for (const auto& row : results) CHECK(row.at("status") == "finished");
 }
+
+TEST_CASE("study: a record made otherwise than the study defines it is refused, and left out of a report") {
+  const std::string file = write_tiny("tiny_study_other");
+  fs::remove_all("tiny_other");
+  const std::vector<std::string> args = {file, "--only", "model=hertz", "--only", "cohesion=none", "--replicates", "1",
+                                         "--threads", "1", "--no-plots", "--out", "tiny_other"};
+  const auto first = run_dempack("study", args);
+  CAPTURE(first.err);
+  REQUIRE(first.status == 0);
+  // Started again, the finished record (written with --threads 1 and its own out_dir) is its own.
+  const auto again = run_dempack("study", args);
+  CAPTURE(again.err);
+  REQUIRE(again.status == 0);
+  CHECK(again.err.find("1 already finished, 0 to run") != std::string::npos);
+
+  // The record as another dempack might have made it: another friction coefficient.
+  const fs::path scenario = fs::path("tiny_other") / "scenarios" / "hertz_none_rep1" / "scenario.toml";
+  std::string text = read_text(scenario.string());
+  const auto at = text.find("friction = 0.42");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 15, "friction = 0.30");
+  std::ofstream(scenario) << text;
+  const auto refused = run_dempack("study", args);
+  CAPTURE(refused.err);
+  CHECK(refused.status != 0);
+  CHECK(refused.err.find("hertz_none_rep1") != std::string::npos);
+  CHECK(refused.err.find("material.friction = 0.3 (expected 0.42)") != std::string::npos);
+  CHECK(refused.err.find("remove the folder") != std::string::npos);
+
+  auto report_args = args;
+  report_args.push_back("--report");
+  const auto report = run_dempack("study", report_args);
+  CAPTURE(report.err);
+  REQUIRE(report.status == 0);
+  CHECK(report.err.find("left out of the report") != std::string::npos);
+  const auto results = read_csv(fs::path("tiny_other") / "results.csv");
+  bool seen = false;
+  for (const auto& row : results)
+    if (row.at("folder") == "hertz_none_rep1") {
+      seen = true;
+      CHECK(row.at("status") == "missing");
+    }
+  CHECK(seen);
+}

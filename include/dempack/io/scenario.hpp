@@ -22,6 +22,7 @@
 #include <string_view>
 #include <system_error>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -610,6 +611,26 @@ inline std::string Scenario::to_toml() const {
     out.append(line).append("\n");
   });
   return out;
+}
+
+/// The parameters that change a run's result in which `found` differs from `expected`, each as
+/// "section.key = <found> (expected <expected>)", in to_toml's order. Left out, because a run's
+/// numbers do not depend on them: the name, run.threads (the same bits on any count) and [output]
+/// (what is written and when). A study uses it to tell a record of another definition from its own.
+inline std::vector<std::string> result_differences(const Scenario& expected, const Scenario& found) {
+  auto parameters = [](const Scenario& s) {
+    std::vector<std::pair<std::string, std::string>> out;
+    detail::visit_scenario_fields(s, [&](std::string_view sec, std::string_view key, const auto& field, std::string_view) {
+      if (sec.empty() || sec == "output" || (sec == "run" && key == "threads")) return;
+      out.emplace_back(std::string(sec) + "." + std::string(key), detail::toml_value(field));
+    });
+    return out;
+  };
+  const auto e = parameters(expected), f = parameters(found);
+  std::vector<std::string> diffs;
+  for (std::size_t k = 0; k < e.size(); ++k)
+    if (e[k].second != f[k].second) diffs.push_back(e[k].first + " = " + f[k].second + " (expected " + e[k].second + ")");
+  return diffs;
 }
 
 /// The initial state of a scenario: radii drawn from [particles] with particles.seed, placed
