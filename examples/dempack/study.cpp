@@ -68,6 +68,8 @@ void study_help() {
       "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
       "Each run is DIR/scenarios/<folder>/ (rerun or inspect it alone with dempack pack); its log is\n"
       "DIR/logs/<folder>.log. Interrupted (Ctrl-C) or killed, the same command continues where it stopped.\n"
+      "A run folder whose scenario.toml differs from the study's definition of that run (another dempack,\n"
+      "or edited) is refused before any work, and left out of a report.\n"
       "Report: DIR/tables.md, table_*.csv, cells.csv, results.csv, curves_*.csv, figures/.\n";
 }
 
@@ -416,11 +418,11 @@ std::vector<std::optional<study::RunRecord>> gather(const std::vector<StudyRun>&
 void report(const Study& study, const std::vector<StudyRun>& runs, const std::vector<fs::path>& sources,
             const fs::path& out, bool plots) {
   const auto records = gather(runs, sources);
-  study::write_report(study, runs, records, out);
+  const std::string older = study::write_report(study, runs, records, out);
   std::size_t finished = 0;
   for (const auto& r : records) finished += r.has_value();
   std::cerr << "dempack study: report of " << finished << " of " << runs.size() << " runs in " << out.string() << "/\n";
-  if (const std::string older = study::detail::older_analyses(runs, records); !older.empty())
+  if (!older.empty())
     std::cerr << "dempack study: warning: " << older << "\n";
   if (plots && finished > 0) make_figures("study", out);
   std::cout << (out / "tables.md").string() << "\n";

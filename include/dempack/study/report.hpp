@@ -609,8 +609,9 @@ inline std::string older_analyses(const std::vector<StudyRun>& runs,
 }  // namespace detail
 
 /// Writes every report file of the study into `dir`. `runs` are all the study's runs, `records`
-/// what was found for each (nullopt: not finished or not run here).
-inline void write_report(const Study& s, const std::vector<StudyRun>& runs,
+/// what was found for each (nullopt: not finished or not run here). Returns the warning that
+/// tables.md shows about records of an older analysis ("" if none), for the caller to print.
+inline std::string write_report(const Study& s, const std::vector<StudyRun>& runs,
                          const std::vector<std::optional<RunRecord>>& records, const fs::path& dir) {
   fs::create_directories(dir);
   // Tables of an earlier report whose cells are all gone would otherwise stay, stale.
@@ -638,11 +639,13 @@ inline void write_report(const Study& s, const std::vector<StudyRun>& runs,
                             "difference up to sqrt(K + 1) half-widths (t s sqrt(1 + 1/K); 2 at K = 3) is within that noise"
                           : "")
      << ".\n";
-  if (const std::string older = detail::older_analyses(runs, records); !older.empty()) md << "\n**" << older << "**\n";
+  const std::string older = detail::older_analyses(runs, records);
+  if (!older.empty()) md << "\n**" << older << "**\n";
   const PaperAxes pa(s);
   if (pa.complete()) detail::write_paper_tables(s, pa, cells, md, dir);
   else detail::write_generic_tables(s, cells, md);
   std::ofstream(dir / "tables.md") << detail::fix_separators(md.str());
+  return older;
 }
 
 }  // namespace dempack::study
