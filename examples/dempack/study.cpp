@@ -299,8 +299,12 @@ std::string duration_text(double s) {
 
 class Runner {
  public:
-  Runner(const Study& study, fs::path dir, std::vector<const StudyRun*> todo, std::size_t jobs, std::uint64_t threads)
-      : study_(study), dir_(std::move(dir)), todo_(std::move(todo)), jobs_(jobs), threads_(threads) {}
+  /// `earlier_seconds` / `earlier_runs`: the wall time of the selected runs that had finished
+  /// before this session (their summaries), which the time-left estimate starts from.
+  Runner(const Study& study, fs::path dir, std::vector<const StudyRun*> todo, std::size_t jobs, std::uint64_t threads,
+         double earlier_seconds, std::size_t earlier_runs)
+      : study_(study), dir_(std::move(dir)), todo_(std::move(todo)), jobs_(jobs), threads_(threads),
+        earlier_seconds_(earlier_seconds), earlier_runs_(earlier_runs) {}
 
   /// Runs everything in todo_; returns the number of runs that failed.
   std::size_t run() {
@@ -361,25 +365,29 @@ class Runner {
     return any;
   }
 
-  /// One line for the whole study: done / running / left, and the time left, estimated from the
-  /// runs finished in this session (or, before any has, from the running runs' own estimates).
+  /// One line for the whole study: done / running / left, and the time left. A run's wall time is
+  /// the mean of the finished ones (this session's and the earlier records); a running run's own
+  /// estimate (its thermo.csv) is to its time cap, so it is only an upper bound, and the label
+  /// says so while no run has finished to give the mean.
   void progress(std::size_t left) const {
+    const std::size_t finished = done_ + earlier_runs_;
+    const double per_run = finished ? (finished_seconds_ + earlier_seconds_) / double(finished) : NAN;
     double running_left = 0, running_total = 0;
     for (const Child& c : running_) {
       const double elapsed = std::chrono::duration<double>(Clock::now() - c.started).count();
-      double l = seconds_left(dir_ / "scenarios" / c.run->folder);
-      if (!std::isfinite(l)) l = done_ ? std::max(0.0, finished_seconds_ / double(done_) - elapsed) : NAN;
+      const double to_cap = seconds_left(dir_ / "scenarios" / c.run->folder);
+      double l = finished ? std::max(0.0, per_run - elapsed) : to_cap;
+      if (std::isfinite(to_cap)) l = std::min(l, to_cap);
       running_left += l;
       running_total += elapsed + l;
     }
-    const double per_run = done_ ? finished_seconds_ / double(done_)
-                                 : (running_.empty() ? NAN : running_total / double(running_.size()));
-    const double eta = (running_left + double(left) * per_run) / double(jobs_);
+    const double per_left = finished ? per_run : (running_.empty() ? NAN : running_total / double(running_.size()));
+    const double eta = (running_left + double(left) * per_left) / double(jobs_);
+    const std::string when = finished ? "about " + duration_text(eta) : "at most " + duration_text(eta) + " (to the time cap)";
     // On a terminal the line is rewritten in place; in a log each update is a line of its own.
-    std::fprintf(stderr, "%sstudy '%s': %zu done, %zu running, %zu left%s; about %s left%s", tty_ ? "\r\033[K" : "",
+    std::fprintf(stderr, "%sstudy '%s': %zu done, %zu running, %zu left%s; %s left%s", tty_ ? "\r\033[K" : "",
                  study_.name.c_str(), done_, running_.size(), left,
-                 failed_ ? (", " + std::to_string(failed_) + " failed").c_str() : "", duration_text(eta).c_str(),
-                 tty_ ? "" : "\n");
+                 failed_ ? (", " + std::to_string(failed_) + " failed").c_str() : "", when.c_str(), tty_ ? "" : "\n");
   }
 
   const Study& study_;
@@ -390,6 +398,8 @@ class Runner {
   std::vector<Child> running_;
   std::size_t done_ = 0, failed_ = 0;
   double finished_seconds_ = 0;
+  double earlier_seconds_ = 0;
+  std::size_t earlier_runs_ = 0;
   bool forwarded_ = false;
   bool tty_ = ::isatty(2) != 0;
 };
@@ -484,10 +494,18 @@ int run_study(const std::vector<std::string>& argv) {
   if (!a.has("--report")) check_records(chosen, dir);
 
   std::vector<const StudyRun*> todo;
-  std::size_t already = 0;
+  std::size_t already = 0, timed = 0;
+  double already_seconds = 0;
   for (const StudyRun* r : chosen) {
-    if (state_of(dir / "scenarios" / r->folder) == RunState::finished) ++already;
-    else todo.push_back(r);
+    if (const auto record = study::read_run(dir / "scenarios" / r->folder)) {
+      ++already;
+      if (std::isfinite(record->wall_seconds)) {
+        already_seconds += record->wall_seconds;
+        ++timed;
+      }
+    } else {
+      todo.push_back(r);
+    }
   }
   std::size_t failed = 0;
   bool interrupted = false;
@@ -498,7 +516,8 @@ int run_study(const std::vector<std::string>& argv) {
     if (!study.physics_note.empty()) std::cerr << "dempack study: " << study.physics_note << "\n";
     std::signal(SIGINT, on_study_signal);
     std::signal(SIGTERM, on_study_signal);
-    Runner runner(study, dir, todo, static_cast<std::size_t>(jobs), static_cast<std::uint64_t>(threads));
+    Runner runner(study, dir, todo, static_cast<std::size_t>(jobs), static_cast<std::uint64_t>(threads),
+                  already_seconds, timed);
     failed = runner.run();
     interrupted = runner.interrupted();
   }
