@@ -176,19 +176,19 @@ void check_runs(const std::vector<const StudyRun*>& runs) {
   }
 }
 
-/// The study folder holds this study (study.toml written at its first run), or is new.
+/// The study folder holds this study (study.toml written at its first run), or is new. Its
+/// scenarios/ and logs/ are made either way: a folder restored from kept records has no logs/.
 void claim_folder(const Study& study, const fs::path& dir) {
   const fs::path file = dir / "study.toml";
   const std::string text = study.to_toml();
-  if (fs::exists(file)) {
-    if (study::detail::read_file(file) != text)
-      throw InputError("--out", dir.string(),
-                       "holds a different study (its study.toml differs from this one's): choose another --out, or "
-                       "run the study as it was defined there");
-    return;
-  }
+  const bool claimed = fs::exists(file);
+  if (claimed && study::detail::read_file(file) != text)
+    throw InputError("--out", dir.string(),
+                     "holds a different study (its study.toml differs from this one's): choose another --out, or "
+                     "run the study as it was defined there");
   fs::create_directories(dir / "scenarios");
   fs::create_directories(dir / "logs");
+  if (claimed) return;
   std::ofstream(file) << text;
 }
 
@@ -356,9 +356,14 @@ class Runner {
         finished_seconds_ += seconds;
       } else if (!interrupted()) {
         ++failed_;
-        std::cerr << (tty_ ? "\n" : "") << "dempack study: " << it->run->folder << " failed (exit status "
-                  << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) << "); see "
-                  << (dir_ / "logs" / (it->run->folder + ".log")).string() << "\n";
+        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        const fs::path log = dir_ / "logs" / (it->run->folder + ".log");
+        std::cerr << (tty_ ? "\n" : "") << "dempack study: " << it->run->folder << " failed (exit status " << code
+                  << "); "
+                  << (code == 126   ? "its log " + log.string() + " could not be opened"
+                      : code == 127 ? "the program " + (program_dir() / "dempack").string() + " could not be started"
+                                    : "see " + log.string())
+                  << "\n";
       }
       it = running_.erase(it);
     }

@@ -374,3 +374,65 @@ TEST_CASE("study: a record made otherwise than the study defines it is refused, 
     }
   CHECK(seen);
 }
+
+TEST_CASE("scripts/keep-study-records.sh keeps what a study needs to resume and report, and nothing of an unfinished run") {
+  const std::string file = write_tiny("tiny_study_keep");
+  for (const char* d : {"keep_src", "keep_archive", "keep_restored"}) fs::remove_all(d);
+  const std::vector<std::string> args = {file, "--only", "model=hertz", "--threads", "1", "--no-plots"};
+  auto with_out = [&](const std::string& out) {
+    auto a = args;
+    a.insert(a.end(), {"--out", out});
+    return a;
+  };
+  const auto study = run_dempack("study", with_out("keep_src"));
+  CAPTURE(study.err);
+  REQUIRE(study.status == 0);
+  // An interrupted run leaves a summary too, with stop_reason "signal": it must not be kept.
+  const fs::path unfinished = fs::path("keep_src") / "scenarios" / "hertz_none_rep2";
+  const std::string summary = read_text((unfinished / "summary.json").string());
+  const auto at = summary.find("\"stop_reason\"");
+  REQUIRE(at != std::string::npos);
+  const auto value = summary.find('"', summary.find(':', at) + 1);
+  const auto value_end = summary.find('"', value + 1);
+  std::ofstream(unfinished / "summary.json") << summary.substr(0, value) << "\"signal\"" << summary.substr(value_end + 1);
+
+  const std::string script = std::string(DEMPACK_SOURCE_DIR) + "/scripts/keep-study-records.sh";
+  const std::string keep = "bash " + dempack::test::shell_quote(script) + " keep_src keep_archive >keep.out 2>&1";
+  CAPTURE(read_text("keep.out"));
+  REQUIRE(std::system(keep.c_str()) == 0);
+  CHECK(read_text("keep.out").find("3 new or changed run(s)") != std::string::npos);
+  CHECK(fs::exists("keep_archive/study.toml"));
+  CHECK(!fs::exists("keep_archive/scenarios/hertz_none_rep2"));
+  for (const auto& e : fs::recursive_directory_iterator("keep_archive")) {
+    const std::string name = e.path().filename().string();
+    CHECK_MESSAGE(name != "checkpoint.bin", e.path().string());
+    CHECK_MESSAGE(e.path().extension() != ".vtp", e.path().string());
+  }
+  // Kept again with nothing new: nothing copied.
+  REQUIRE(std::system(keep.c_str()) == 0);
+  CHECK(read_text("keep.out").find("0 new or changed run(s)") != std::string::npos);
+
+  // Restored on its own, the archive gives the same report, and the study runs only the run left.
+  fs::copy("keep_archive", "keep_restored", fs::copy_options::recursive);
+  auto report_args = with_out("keep_restored");
+  report_args.push_back("--report");
+  const auto report = run_dempack("study", report_args);
+  CAPTURE(report.err);
+  REQUIRE(report.status == 0);
+  const auto source_rows = read_csv(fs::path("keep_src") / "results.csv");
+  const auto restored_rows = read_csv(fs::path("keep_restored") / "results.csv");
+  REQUIRE(source_rows.size() == restored_rows.size());
+  for (std::size_t k = 0; k < source_rows.size(); ++k) {
+    INFO(source_rows[k].at("folder"));
+    if (source_rows[k].at("folder") == "hertz_none_rep2") {
+      CHECK(restored_rows[k].at("status") == "missing");
+      continue;
+    }
+    CHECK(restored_rows[k] == source_rows[k]);
+  }
+  const auto resumed = run_dempack("study", with_out("keep_restored"));
+  CAPTURE(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK(resumed.err.find("3 already finished, 1 to run") != std::string::npos);
+  CHECK(results_without_timing("keep_restored") == results_without_timing("keep_src"));
+}
