@@ -8,7 +8,8 @@
 //   -> the packing analysis of the final state, summary.json
 //
 // `dempack pack --resume DIR` continues from DIR/checkpoint.bin, bitwise identical to a run that was
-// never interrupted.
+// never interrupted. One process at a time per folder: a run holds the folder's lock
+// (folder_lock.hpp) while it lives, and a second one on the same folder is refused.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -40,6 +42,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "figures.hpp"
+#include "folder_lock.hpp"
 
 namespace dempack::cli {
 
@@ -129,7 +132,8 @@ bool written_by_pack(const std::string& name) {
       "summary.json", "summary.json.tmp", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin",
       "checkpoint.bin.tmp",
       "structure.csv", "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
-      "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures"};
+      "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures",
+      folder_lock_file};
   if (fixed.count(name)) return true;
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
 }
@@ -142,16 +146,30 @@ void check_output_folder(const PackRequest& req, bool force) {
   const fs::path dir = req.out_dir;
   if (!fs::exists(dir)) return;
   if (!fs::is_directory(dir)) throw InputError("output.out_dir", dir.string(), "exists and is not a folder");
+  bool empty = true;   // but for the lock: it says nothing about a run
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     if (!written_by_pack(name))
       throw InputError("output.out_dir", dir.string(), "holds '" + name + "', not written by dempack pack: choose another --out");
+    empty = empty && name == folder_lock_file;
   }
-  if (force || fs::is_empty(dir)) return;
+  if (force || empty) return;
   if (fs::exists(dir / checkpoint_file) && !finished_run(dir))
     throw InputError("output.out_dir", dir.string(),
                      "holds an unfinished run; continue it with --resume " + dir.string() + ", or pass --force to replace it");
   throw InputError("output.out_dir", dir.string(), "holds an earlier run; pass --force to replace it");
+}
+
+/// The run folder's lock (folder_lock.hpp), or an InputError naming the process that holds it.
+FolderLock lock_output_folder(const PackRequest& req) {
+  auto lock = FolderLock::try_take(req.out_dir);
+  if (!lock) {
+    const std::string pid = FolderLock::holder(req.out_dir);
+    throw InputError(req.resume ? "--resume" : "output.out_dir", req.out_dir.string(),
+                     "is in use by another dempack process" + (pid.empty() ? std::string() : " (pid " + pid + ")") +
+                         ", which holds its " + folder_lock_file + ": wait for it to end, or choose another folder");
+  }
+  return std::move(*lock);
 }
 
 json::Value size_report_json(const SizeReport& s) {
@@ -269,8 +287,11 @@ class PackRun {
 
   void start_fresh() {
     std::vector<fs::path> old;
-    for (const auto& e : fs::directory_iterator(dir_))
-      if (written_by_pack(e.path().filename().string())) old.push_back(e.path());
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      const std::string name = e.path().filename().string();
+      // Not the lock this process holds: a new file in its place would be a second, free lock.
+      if (written_by_pack(name) && name != folder_lock_file) old.push_back(e.path());
+    }
     for (const auto& f : old) fs::remove_all(f);
     std::ofstream(dir_ / "scenario.toml") << s_.to_toml();
     std::ofstream(dir_ / "thermo.csv") << thermo_header << "\n";
@@ -559,6 +580,10 @@ int run_pack(const std::vector<std::string>& argv) {
   const TimeStepReport ts = time_step_report(s, start);
   check_time_step(ts, s.run.allow_large_dt);
   const SizeReport sizes = size_report(start.particles.radius, s.particles.weighting);
+  // One process per folder: the lock comes before the folder is judged, so that a run going on
+  // there is reported as such, not as an unfinished run to resume.
+  std::optional<FolderLock> lock;
+  if (fs::is_directory(req.out_dir)) lock.emplace(lock_output_folder(req));
   check_output_folder(req, a.has("--force"));
   if (req.resume && finished_run(req.out_dir)) {
     std::cerr << "dempack pack: the run in " << req.out_dir.string() << " has finished; nothing to resume\n";
@@ -581,6 +606,10 @@ int run_pack(const std::vector<std::string>& argv) {
 #ifdef _OPENMP
   if (s.run.threads > 0) omp_set_num_threads(static_cast<int>(s.run.threads));
 #endif
+  if (!lock) {
+    fs::create_directories(req.out_dir);
+    lock.emplace(lock_output_folder(req));
+  }
   report_start(s, start, ts, sizes);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -32,6 +32,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "figures.hpp"
+#include "folder_lock.hpp"
 
 namespace dempack::cli {
 
@@ -314,6 +315,14 @@ class Runner {
       const bool ended = reap();
       while (g_study_signal == 0 && running_.size() < jobs_ && next < todo_.size()) {
         const StudyRun* r = todo_[next++];
+        const fs::path folder = dir_ / "scenarios" / r->folder;
+        if (FolderLock::held_elsewhere(folder)) {   // another study, or a run a killed study left going
+          ++busy_;
+          const std::string pid = FolderLock::holder(folder);
+          std::cerr << (tty_ ? "\n" : "") << "dempack study: " << r->folder << " is being run by another process"
+                    << (pid.empty() ? std::string() : " (pid " + pid + ")") << "; skipped\n";
+          continue;
+        }
         running_.push_back({r, launch(*r, dir_, threads_), Clock::now()});
       }
       if (g_study_signal != 0 && !forwarded_) forward_signal();
@@ -330,6 +339,8 @@ class Runner {
   }
 
   bool interrupted() const { return g_study_signal != 0; }
+  /// The runs not started because another process held their folder.
+  std::size_t busy() const { return busy_; }
 
  private:
   void forward_signal() {
@@ -401,7 +412,7 @@ class Runner {
   std::size_t jobs_;
   std::uint64_t threads_;
   std::vector<Child> running_;
-  std::size_t done_ = 0, failed_ = 0;
+  std::size_t done_ = 0, failed_ = 0, busy_ = 0;
   double finished_seconds_ = 0;
   double earlier_seconds_ = 0;
   std::size_t earlier_runs_ = 0;
@@ -525,6 +536,9 @@ int run_study(const std::vector<std::string>& argv) {
                   already_seconds, timed);
     failed = runner.run();
     interrupted = runner.interrupted();
+    if (runner.busy())
+      std::cerr << "dempack study: " << runner.busy()
+                << " run(s) skipped: another process is running them; the report leaves them out until they finish\n";
   }
   report(study, runs, {dir}, dir, !a.has("--no-plots") && !interrupted);
   if (interrupted) {

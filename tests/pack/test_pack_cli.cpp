@@ -2,6 +2,10 @@
 // resume bitwise identically, also after SIGKILL.
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "support/run_dempack.hpp"
 
 #include <chrono>
@@ -349,4 +353,51 @@ TEST_CASE("pack: the output folder policy protects earlier runs and other files"
   CHECK(foreign.status == 2);
   CHECK(foreign.output.find("my_notes.csv") != std::string::npos);
   CHECK(slurp(d / "my_notes.csv") == "mine");
+}
+
+namespace {
+
+/// Holds a folder's .dempack.lock as another dempack process would (flock, exclusive).
+struct HeldLock {
+  int fd;
+  explicit HeldLock(const fs::path& dir) {
+    fs::create_directories(dir);
+    fd = ::open((dir / ".dempack.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    REQUIRE(fd >= 0);
+    REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
+    REQUIRE(::ftruncate(fd, 0) == 0);
+    REQUIRE(::write(fd, "4242\n", 5) == 5);
+  }
+  ~HeldLock() { ::close(fd); }
+};
+
+}  // namespace
+
+TEST_CASE("pack: a folder another process is running in is refused, before anything in it changes") {
+  const fs::path d = fresh_dir("locked");
+  {
+    const HeldLock other(d);
+    const Result fresh = run(small_bed + " --set run.max_time=1e-5 --force --out " + d.string());
+    CHECK(fresh.status == 2);
+    CHECK(fresh.output.find("output.out_dir") != std::string::npos);
+    CHECK(fresh.output.find("in use by another dempack process (pid 4242)") != std::string::npos);
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(d)) files += e.path().filename() != ".dempack.lock";
+    CHECK(files == 0);
+  }
+  // Released (the holder ended), the same command runs; then a resume is refused the same way.
+  // A folder that holds only a lock is an empty folder: no --force needed.
+  REQUIRE(run(small_bed + " --set run.max_time=2e-4 --stop-after-steps 100 --out " + d.string()).status == 0);
+  REQUIRE(fs::exists(d / "checkpoint.bin"));
+  const std::string checkpoint = slurp(d / "checkpoint.bin");
+  {
+    const HeldLock other(d);
+    const Result resume = run("--resume " + d.string());
+    CHECK(resume.status == 2);
+    CHECK(resume.output.find("--resume") != std::string::npos);
+    CHECK(resume.output.find("in use") != std::string::npos);
+    CHECK(slurp(d / "checkpoint.bin") == checkpoint);
+  }
+  CHECK(run("--resume " + d.string()).status == 0);
+  CHECK(fs::exists(d / "summary.json"));
 }

@@ -3,6 +3,10 @@
 // that continues to the same bits.
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "support/run_dempack.hpp"
 
 #include <cstdlib>
@@ -435,4 +439,34 @@ TEST_CASE("scripts/keep-study-records.sh keeps what a study needs to resume and 
   REQUIRE(resumed.status == 0);
   CHECK(resumed.err.find("3 already finished, 1 to run") != std::string::npos);
   CHECK(results_without_timing("keep_restored") == results_without_timing("keep_src"));
+}
+
+TEST_CASE("study: a run another process is running is skipped, and run once that process has ended") {
+  const std::string file = write_tiny("tiny_study_busy");
+  fs::remove_all("tiny_busy");
+  const std::vector<std::string> args = {file, "--only", "model=hertz", "--replicates", "1", "--threads", "1",
+                                         "--no-plots", "--out", "tiny_busy"};
+  const fs::path busy = fs::path("tiny_busy") / "scenarios" / "hertz_cohesion_rep1";
+  fs::create_directories(busy);
+  {
+    // As a `dempack pack` left going by an earlier, killed study would hold it.
+    const int fd = ::open((busy / ".dempack.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    REQUIRE(fd >= 0);
+    REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
+    const auto study = run_dempack("study", args);
+    ::close(fd);
+    CAPTURE(study.err);
+    REQUIRE(study.status == 0);
+    CHECK(study.err.find("hertz_cohesion_rep1 is being run by another process") != std::string::npos);
+    CHECK(study.err.find("1 run(s) skipped") != std::string::npos);
+    CHECK(!fs::exists(busy / "scenario.toml"));   // the study wrote nothing there
+    for (const auto& row : read_csv(fs::path("tiny_busy") / "results.csv"))
+      if (row.at("folder") == "hertz_none_rep1" || row.at("folder") == "hertz_cohesion_rep1")
+        CHECK(row.at("status") == (row.at("folder") == "hertz_none_rep1" ? "finished" : "missing"));
+  }
+  const auto again = run_dempack("study", args);
+  CAPTURE(again.err);
+  REQUIRE(again.status == 0);
+  CHECK(again.err.find("1 already finished, 1 to run") != std::string::npos);
+  CHECK(again.err.find("skipped") == std::string::npos);
 }
