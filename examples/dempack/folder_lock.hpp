@@ -4,7 +4,8 @@
 // same study started twice, a run left going by a study that was killed, a hand-made `--resume`)
 // is refused instead of overwriting the first one's checkpoint and results. The lock is flock(2):
 // the kernel releases it when the process ends, however it ends, so a killed run leaves no stale
-// lock behind. The file holds the holder's pid, for the message.
+// lock behind. The file holds the holder's pid, for the message. Where no lock can be had (a file
+// system without flock, a read-only folder), the run goes on without one, with a warning.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -13,26 +14,41 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <optional>
-#include <stdexcept>
 #include <string>
+
+#include <dempack/core/error.hpp>
 
 namespace dempack::cli {
 
 inline constexpr const char* folder_lock_file = ".dempack.lock";
 
+/// The exit status of a `dempack pack` refused because another process runs in its folder
+/// (EX_TEMPFAIL: try again once it has ended), so that a study tells it from a failed run.
+inline constexpr int folder_in_use_status = 75;
+
+/// A folder another process is running in: refused like bad input, with its own exit status.
+class FolderInUse : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 class FolderLock {
  public:
-  /// The lock of `dir` (which must exist), or nothing when another process holds it.
-  static std::optional<FolderLock> try_take(const std::filesystem::path& dir) {
+  /// Tries to take the lock of `dir` (which must exist). taken(): this object holds it until it
+  /// is destroyed; held_elsewhere(): another process has it; neither: no lock can be had here,
+  /// and unavailable() says why.
+  static FolderLock try_take(const std::filesystem::path& dir) {
     const std::string file = (dir / folder_lock_file).string();
-    const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error(file + ": cannot open the folder's lock file: " + std::strerror(errno));
+    int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    // flock needs no write access: a folder we may not write can still be locked through an
+    // existing lock file.
+    if (fd < 0 && (errno == EACCES || errno == EROFS || errno == EPERM)) fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return FolderLock(file + ": " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;
       ::close(fd);
-      if (err == EWOULDBLOCK) return std::nullopt;
-      throw std::runtime_error(file + ": cannot lock: " + std::strerror(err));
+      if (err == EWOULDBLOCK) return FolderLock(held_tag{});
+      return FolderLock(file + ": the file system gives no lock (" + std::strerror(err) + ")");
     }
     const std::string pid = std::to_string(::getpid()) + "\n";
     const bool noted = ::ftruncate(fd, 0) == 0 && ::pwrite(fd, pid.data(), pid.size(), 0) == static_cast<ssize_t>(pid.size());
@@ -40,10 +56,11 @@ class FolderLock {
     return FolderLock(fd);
   }
 
-  /// Whether another process holds the lock of `dir` now (false for a folder without one).
+  /// Whether another process holds the lock of `dir` now (false for a folder without a lock file,
+  /// or where no lock can be had).
   static bool held_elsewhere(const std::filesystem::path& dir) {
     if (!std::filesystem::exists(dir / folder_lock_file)) return false;
-    return !try_take(dir).has_value();
+    return try_take(dir).held_elsewhere();
   }
 
   /// The pid written by the holder ("" if unreadable): for messages only.
@@ -54,7 +71,11 @@ class FolderLock {
     return pid;
   }
 
-  FolderLock(FolderLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  bool taken() const noexcept { return fd_ >= 0; }
+  bool held_elsewhere() const noexcept { return held_; }
+  const std::string& unavailable() const noexcept { return why_; }
+
+  FolderLock(FolderLock&& o) noexcept : fd_(o.fd_), held_(o.held_), why_(std::move(o.why_)) { o.fd_ = -1; }
   FolderLock& operator=(FolderLock&&) = delete;
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
@@ -63,8 +84,13 @@ class FolderLock {
   }
 
  private:
+  struct held_tag {};
   explicit FolderLock(int fd) : fd_(fd) {}
-  int fd_;
+  explicit FolderLock(held_tag) : held_(true) {}
+  explicit FolderLock(std::string why) : why_(std::move(why)) {}
+  int fd_ = -1;
+  bool held_ = false;
+  std::string why_;
 };
 
 }  // namespace dempack::cli

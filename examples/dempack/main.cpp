@@ -13,6 +13,7 @@
 #include <dempack/version.hpp>
 
 #include "commands.hpp"
+#include "folder_lock.hpp"
 
 namespace {
 
@@ -54,6 +55,9 @@ int main(int argc, char** argv) {
     std::cerr << "dempack: unknown command '" << command << "'\n";
     usage(std::cerr);
     return 2;
+  } catch (const dempack::cli::FolderInUse& e) {
+    std::cerr << "dempack " << command << ": error: " << e.what() << "\n";
+    return dempack::cli::folder_in_use_status;
   } catch (const dempack::InputError& e) {
     std::cerr << "dempack " << command << ": error: " << e.what() << "\n";
     return 2;

@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <optional>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -129,7 +128,7 @@ bool finished_run(const fs::path& dir) { return study::read_run(dir).has_value()
 /// Whether `name` is a file `dempack pack` writes (and may replace with --force).
 bool written_by_pack(const std::string& name) {
   static const std::set<std::string> fixed = {
-      "summary.json", "summary.json.tmp", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin",
+      "summary.json", "summary.json.tmp", "scenario.toml", "scenario.toml.tmp", "thermo.csv", "particles.pvd", "checkpoint.bin",
       "checkpoint.bin.tmp",
       "structure.csv", "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
       "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures",
@@ -138,38 +137,51 @@ bool written_by_pack(const std::string& name) {
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
 }
 
-/// A new run goes into a missing or empty folder. A folder with an earlier run (finished or not:
-/// a long run is never lost to a typo) is reused only with --force, which replaces dempack's own
-/// files and nothing else; a folder with other files is refused.
-void check_output_folder(const PackRequest& req, bool force) {
+/// A folder that exists must be a folder, holding only dempack's own files (checked before the
+/// lock file is made in it, and again by check_output_folder once the lock is held).
+void refuse_foreign_folder(const PackRequest& req) {
   if (req.resume) return;
   const fs::path dir = req.out_dir;
   if (!fs::exists(dir)) return;
   if (!fs::is_directory(dir)) throw InputError("output.out_dir", dir.string(), "exists and is not a folder");
-  bool empty = true;   // but for the lock: it says nothing about a run
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     if (!written_by_pack(name))
       throw InputError("output.out_dir", dir.string(), "holds '" + name + "', not written by dempack pack: choose another --out");
-    empty = empty && name == folder_lock_file;
   }
-  if (force || empty) return;
+}
+
+/// A new run goes into a missing or empty folder. A folder with an earlier run (finished or not:
+/// a long run is never lost to a typo) is reused only with --force, which replaces dempack's own
+/// files and nothing else; a folder with other files is refused.
+void check_output_folder(const PackRequest& req, bool force) {
+  refuse_foreign_folder(req);
+  if (req.resume || force || !fs::exists(req.out_dir)) return;
+  const fs::path dir = req.out_dir;
+  bool empty = true;   // but for the lock: it says nothing about a run
+  for (const auto& e : fs::directory_iterator(dir)) empty = empty && e.path().filename() == folder_lock_file;
+  if (empty) return;
   if (fs::exists(dir / checkpoint_file) && !finished_run(dir))
     throw InputError("output.out_dir", dir.string(),
                      "holds an unfinished run; continue it with --resume " + dir.string() + ", or pass --force to replace it");
   throw InputError("output.out_dir", dir.string(), "holds an earlier run; pass --force to replace it");
 }
 
-/// The run folder's lock (folder_lock.hpp), or an InputError naming the process that holds it.
+/// The run folder's lock (folder_lock.hpp), taken in a folder that exists and holds nothing
+/// foreign. Another process holding it is refused (FolderInUse, exit folder_in_use_status); where
+/// the file system gives no lock, a warning, and the run goes on without.
 FolderLock lock_output_folder(const PackRequest& req) {
-  auto lock = FolderLock::try_take(req.out_dir);
-  if (!lock) {
+  FolderLock lock = FolderLock::try_take(req.out_dir);
+  if (lock.held_elsewhere()) {
     const std::string pid = FolderLock::holder(req.out_dir);
-    throw InputError(req.resume ? "--resume" : "output.out_dir", req.out_dir.string(),
-                     "is in use by another dempack process" + (pid.empty() ? std::string() : " (pid " + pid + ")") +
-                         ", which holds its " + folder_lock_file + ": wait for it to end, or choose another folder");
+    throw FolderInUse(req.resume ? "--resume" : "output.out_dir", req.out_dir.string(),
+                      "is in use by another dempack process" + (pid.empty() ? std::string() : " (pid " + pid + ")") +
+                          ", which holds its " + folder_lock_file + ": wait for it to end, or choose another folder");
   }
-  return std::move(*lock);
+  if (!lock.taken())
+    std::cerr << "dempack pack: warning: " << lock.unavailable()
+              << "; running without the folder lock (a second process on this folder would not be refused)\n";
+  return lock;
 }
 
 json::Value size_report_json(const SizeReport& s) {
@@ -581,9 +593,11 @@ int run_pack(const std::vector<std::string>& argv) {
   check_time_step(ts, s.run.allow_large_dt);
   const SizeReport sizes = size_report(start.particles.radius, s.particles.weighting);
   // One process per folder: the lock comes before the folder is judged, so that a run going on
-  // there is reported as such, not as an unfinished run to resume.
-  std::optional<FolderLock> lock;
-  if (fs::is_directory(req.out_dir)) lock.emplace(lock_output_folder(req));
+  // there is reported as such (not as an unfinished run to resume), and no other process can start
+  // a run there between the judgement and the first write.
+  refuse_foreign_folder(req);
+  fs::create_directories(req.out_dir);
+  const FolderLock lock = lock_output_folder(req);
   check_output_folder(req, a.has("--force"));
   if (req.resume && finished_run(req.out_dir)) {
     std::cerr << "dempack pack: the run in " << req.out_dir.string() << " has finished; nothing to resume\n";
@@ -606,10 +620,6 @@ int run_pack(const std::vector<std::string>& argv) {
 #ifdef _OPENMP
   if (s.run.threads > 0) omp_set_num_threads(static_cast<int>(s.run.threads));
 #endif
-  if (!lock) {
-    fs::create_directories(req.out_dir);
-    lock.emplace(lock_output_folder(req));
-  }
   report_start(s, start, ts, sizes);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -25,6 +25,8 @@
 #include <sstream>
 #include <thread>
 
+#include <dempack/io/atomic_file.hpp>
+#include <dempack/io/checkpoint.hpp>
 #include <dempack/io/study.hpp>
 #include <dempack/setup/time_step.hpp>
 #include <dempack/study/report.hpp>
@@ -201,38 +203,60 @@ RunState state_of(const fs::path& folder) {
   return RunState::fresh;
 }
 
-/// How the run in `folder` was made otherwise than the study defines it now: the parameters of
-/// its scenario.toml that differ (result_differences), or why it cannot be read. Empty when it
-/// matches or the folder holds no run yet. A record made by another dempack (whose defaults or
-/// presets have changed since) or edited by hand would otherwise be reported as this study's.
-std::vector<std::string> made_otherwise(const StudyRun& r, const fs::path& folder) {
-  if (state_of(folder) == RunState::fresh) return {};
-  const fs::path file = folder / "scenario.toml";
-  if (!fs::exists(file)) return {"no scenario.toml to compare with"};
+/// How the run in `folder` was made otherwise than the study defines it now ("" when it matches,
+/// or the folder holds no run yet): the parameters that differ (result_differences), or why its
+/// scenario cannot be read. A record made by another dempack (whose defaults or presets have
+/// changed since) or edited by hand would otherwise be reported as this study's. The scenario
+/// compared is the one the run goes on with: a started run's checkpoint (a resume reads nothing
+/// else), a finished run's scenario.toml; both are read as `dempack pack` reads them, omitted keys
+/// taking the paper's values.
+std::string made_otherwise(const StudyRun& r, const fs::path& folder) {
+  const RunState state = state_of(folder);
+  if (state == RunState::fresh) return "";
+  const fs::path file = folder / (state == RunState::resumable ? "checkpoint.bin" : "scenario.toml");
+  std::vector<std::string> diffs;
   try {
-    return result_differences(r.scenario, Scenario::parse_toml_file(file, Scenario{}));
+    const Scenario found = state == RunState::resumable
+                               ? Scenario::parse_toml(read_checkpoint(file).scenario, file.string(), Scenario::paper())
+                               : Scenario::parse_toml_file(file, Scenario::paper());
+    diffs = result_differences(r.scenario, found);
   } catch (const std::exception& e) {
-    return {std::string("its scenario.toml cannot be read: ") + e.what()};
+    return "its scenario cannot be read (" + std::string(e.what()) + ")";
   }
+  if (diffs.empty()) return "";
+  std::string t = "was run with ";
+  for (std::size_t k = 0; k < diffs.size() && k < 5; ++k) t += (k ? "; " : "") + diffs[k];
+  if (diffs.size() > 5) t += "; and " + std::to_string(diffs.size() - 5) + " other parameter(s)";
+  return t + " (" + file.filename().string() + ")";
 }
 
-std::string differences_text(const std::vector<std::string>& diffs) {
-  std::string t = diffs.front();
-  if (diffs.size() > 1) t += " and " + std::to_string(diffs.size() - 1) + " other parameter(s)";
-  return t;
-}
-
-/// Refuses, before any run, a finished or started run that was made otherwise than the study
-/// defines it: resuming or reusing it would mix two definitions in one cell.
+/// Refuses, before any run, the finished or started runs that were made otherwise than the study
+/// defines them: resuming or reusing one would mix two definitions in one cell. The error names
+/// the first folder and why, and the other such runs.
 void check_records(const std::vector<const StudyRun*>& runs, const fs::path& dir) {
+  std::string first_folder, first_why;
+  std::vector<std::string> others;
   for (const StudyRun* r : runs) {
     const fs::path folder = dir / "scenarios" / r->folder;
-    if (const auto diffs = made_otherwise(*r, folder); !diffs.empty())
-      throw InputError("scenario", folder.string(),
-                       "was run with " + differences_text(diffs) +
-                           ", not as this study defines it (another dempack version, or an edited scenario.toml): "
-                           "remove the folder to run it again, or choose another --out");
+    const std::string why = made_otherwise(*r, folder);
+    if (why.empty()) continue;
+    if (first_folder.empty()) {
+      first_folder = folder.string();
+      first_why = why;
+    } else {
+      others.push_back(r->folder);
+    }
   }
+  if (first_folder.empty()) return;
+  std::string also;
+  if (!others.empty()) {
+    also = "; so were " + std::to_string(others.size()) + " other run(s): ";
+    for (std::size_t k = 0; k < others.size() && k < 5; ++k) also += (k ? ", " : "") + others[k];
+    if (others.size() > 5) also += ", ...";
+  }
+  throw InputError("scenario", first_folder,
+                   first_why + ", not as this study defines it (another dempack version, or an edited scenario)" + also +
+                       ". Remove such a folder to run it again, or choose another --out");
 }
 
 struct Child {
@@ -251,7 +275,8 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads) {
     fs::create_directories(folder);
     Scenario s = r.scenario;
     s.output.out_dir = folder.string();
-    std::ofstream(folder / "scenario.toml") << s.to_toml();
+    // Atomically: a second study started on this folder may be reading it.
+    io::write_file_atomically(folder / "scenario.toml", s.to_toml(), "scenario");
     // --force: the folder holds only the scenario.toml written here (or the remains of a run
     // killed before its first checkpoint).
     args.insert(args.end(), {(folder / "scenario.toml").string(), "--out", folder.string(), "--force"});
@@ -316,11 +341,8 @@ class Runner {
       while (g_study_signal == 0 && running_.size() < jobs_ && next < todo_.size()) {
         const StudyRun* r = todo_[next++];
         const fs::path folder = dir_ / "scenarios" / r->folder;
-        if (FolderLock::held_elsewhere(folder)) {   // another study, or a run a killed study left going
-          ++busy_;
-          const std::string pid = FolderLock::holder(folder);
-          std::cerr << (tty_ ? "\n" : "") << "dempack study: " << r->folder << " is being run by another process"
-                    << (pid.empty() ? std::string() : " (pid " + pid + ")") << "; skipped\n";
+        if (held_elsewhere(folder)) {   // another study, or a run a killed study left going
+          note_busy(*r);
           continue;
         }
         running_.push_back({r, launch(*r, dir_, threads_), Clock::now()});
@@ -349,6 +371,21 @@ class Runner {
     std::cerr << "dempack study: stopping: the running scenarios write their checkpoints\n";
   }
 
+  static bool held_elsewhere(const fs::path& folder) {
+    try {
+      return FolderLock::held_elsewhere(folder);
+    } catch (const std::exception&) {
+      return false;   // cannot tell: the run's own lock decides
+    }
+  }
+
+  void note_busy(const StudyRun& r) {
+    ++busy_;
+    const std::string pid = FolderLock::holder(dir_ / "scenarios" / r.folder);
+    std::cerr << (tty_ ? "\n" : "") << "dempack study: " << r.folder << " is being run by another process"
+              << (pid.empty() ? std::string() : " (pid " + pid + ")") << "; skipped\n";
+  }
+
   /// Collects the runs that ended; true when any did.
   bool reap() {
     bool any = false;
@@ -362,9 +399,12 @@ class Runner {
       const double seconds = std::chrono::duration<double>(Clock::now() - it->started).count();
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
       const fs::path folder = dir_ / "scenarios" / it->run->folder;
+      const bool in_use = WIFEXITED(status) && WEXITSTATUS(status) == folder_in_use_status;
       if (ok && state_of(folder) == RunState::finished) {
         ++done_;
         finished_seconds_ += seconds;
+      } else if (in_use) {   // another process took the folder between our look and the run's lock
+        note_busy(*it->run);
       } else if (!interrupted()) {
         ++failed_;
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -428,8 +468,8 @@ std::vector<std::optional<study::RunRecord>> gather(const std::vector<StudyRun>&
       const fs::path folder = d / "scenarios" / runs[k].folder;
       auto r = study::read_run(folder);
       if (!r) continue;
-      if (const auto diffs = made_otherwise(runs[k], folder); !diffs.empty()) {
-        std::cerr << "dempack study: warning: " << folder.string() << " was run with " << differences_text(diffs)
+      if (const std::string why = made_otherwise(runs[k], folder); !why.empty()) {
+        std::cerr << "dempack study: warning: " << folder.string() << " " << why
                   << ", not as this study defines it; it is left out of the report\n";
         continue;
       }

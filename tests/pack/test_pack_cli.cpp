@@ -4,11 +4,14 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "support/run_dempack.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -362,7 +365,7 @@ struct HeldLock {
   int fd;
   explicit HeldLock(const fs::path& dir) {
     fs::create_directories(dir);
-    fd = ::open((dir / ".dempack.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    fd = ::open((dir / ".dempack.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     REQUIRE(fd >= 0);
     REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
     REQUIRE(::ftruncate(fd, 0) == 0);
@@ -378,7 +381,7 @@ TEST_CASE("pack: a folder another process is running in is refused, before anyth
   {
     const HeldLock other(d);
     const Result fresh = run(small_bed + " --set run.max_time=1e-5 --force --out " + d.string());
-    CHECK(fresh.status == 2);
+    CHECK(fresh.status == 75);   // folder_in_use_status: a study tells it from a failure
     CHECK(fresh.output.find("output.out_dir") != std::string::npos);
     CHECK(fresh.output.find("in use by another dempack process (pid 4242)") != std::string::npos);
     std::size_t files = 0;
@@ -393,11 +396,70 @@ TEST_CASE("pack: a folder another process is running in is refused, before anyth
   {
     const HeldLock other(d);
     const Result resume = run("--resume " + d.string());
-    CHECK(resume.status == 2);
+    CHECK(resume.status == 75);
     CHECK(resume.output.find("--resume") != std::string::npos);
     CHECK(resume.output.find("in use") != std::string::npos);
     CHECK(slurp(d / "checkpoint.bin") == checkpoint);
   }
   CHECK(run("--resume " + d.string()).status == 0);
   CHECK(fs::exists(d / "summary.json"));
+}
+
+namespace {
+
+/// `dempack pack ARGS` started in the background (stdout and stderr to /dev/null); its pid.
+pid_t start_pack(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {dempack_bin, "pack"};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(dempack_bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Whether another process holds `dir`'s lock now (EWOULDBLOCK from a non-blocking flock).
+bool lock_held(const fs::path& dir) {
+  const int fd = ::open((dir / ".dempack.lock").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
+}  // namespace
+
+TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earlier run with --force") {
+  const fs::path d = fresh_dir("holds");
+  for (int round = 0; round < 2; ++round) {
+    INFO("round " << round << (round ? " (--force over the interrupted run)" : " (fresh)"));
+    // Long enough to be looked at: 0.05 s of the small bed, stopped with SIGTERM.
+    std::vector<std::string> args;
+    std::istringstream words(small_bed + " --set run.max_time=0.05 --out " + d.string() + (round ? " --force" : ""));
+    for (std::string w; words >> w;) args.push_back(w);
+    const pid_t pid = start_pack(args);
+    // Running once thermo.csv has its first row (written after the lock is taken).
+    bool running = false;
+    for (int k = 0; k < 600 && !running; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::ifstream thermo(d / "thermo.csv");
+      std::string header, row;
+      running = std::getline(thermo, header) && std::getline(thermo, row);
+    }
+    REQUIRE(running);
+    CHECK(lock_held(d));
+    CHECK(slurp(d / ".dempack.lock") == std::to_string(pid) + "\n");
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(!lock_held(d));   // released when the process ended
+  }
 }

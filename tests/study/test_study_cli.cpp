@@ -356,12 +356,17 @@ TEST_CASE("study: a record made otherwise than the study defines it is refused, 
   REQUIRE(at != std::string::npos);
   text.replace(at, 15, "friction = 0.30");
   std::ofstream(scenario) << text;
-  const auto refused = run_dempack("study", args);
+  // Refused before any work: the other selected run, not yet made, is not started either.
+  auto both = args;
+  both.erase(both.begin() + 3, both.begin() + 5);   // no --only cohesion=none: both Hertz runs
+  REQUIRE(both[3] == "--replicates");
+  const auto refused = run_dempack("study", both);
   CAPTURE(refused.err);
-  CHECK(refused.status != 0);
+  CHECK(refused.status == 2);
   CHECK(refused.err.find("hertz_none_rep1") != std::string::npos);
   CHECK(refused.err.find("material.friction = 0.3 (expected 0.42)") != std::string::npos);
-  CHECK(refused.err.find("remove the folder") != std::string::npos);
+  CHECK(refused.err.find("Remove such a folder") != std::string::npos);
+  CHECK(!fs::exists(fs::path("tiny_other") / "scenarios" / "hertz_cohesion_rep1"));
 
   auto report_args = args;
   report_args.push_back("--report");
@@ -450,7 +455,7 @@ TEST_CASE("study: a run another process is running is skipped, and run once that
   fs::create_directories(busy);
   {
     // As a `dempack pack` left going by an earlier, killed study would hold it.
-    const int fd = ::open((busy / ".dempack.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    const int fd = ::open((busy / ".dempack.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     REQUIRE(fd >= 0);
     REQUIRE(::flock(fd, LOCK_EX | LOCK_NB) == 0);
     const auto study = run_dempack("study", args);
