@@ -440,23 +440,26 @@ bool lock_held(const fs::path& dir) {
 TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earlier run with --force") {
   const fs::path d = fresh_dir("holds");
   for (int round = 0; round < 2; ++round) {
-    INFO("round " << round << (round ? " (--force over the interrupted run)" : " (fresh)"));
+    INFO("round " << round << std::string(round ? " (--force over the interrupted run)" : " (fresh)"));
     // Long enough to be looked at: 0.05 s of the small bed, stopped with SIGTERM.
     std::vector<std::string> args;
     std::istringstream words(small_bed + " --set run.max_time=0.05 --out " + d.string() + (round ? " --force" : ""));
     for (std::string w; words >> w;) args.push_back(w);
+    fs::remove(d / "thermo.csv");   // the earlier run's: its rows would say nothing of this one
     const pid_t pid = start_pack(args);
-    // Running once thermo.csv has its first row (written after the lock is taken).
-    bool running = false;
-    for (int k = 0; k < 600 && !running; ++k) {
+    // Started once its pid is in the lock file (written when the lock is taken) and thermo.csv has
+    // a row (written after start_fresh cleared the folder, which must have kept the lock).
+    const std::string mine = std::to_string(pid) + "\n";
+    bool started = false;
+    for (int k = 0; k < 1200 && !started; ++k) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       std::ifstream thermo(d / "thermo.csv");
       std::string header, row;
-      running = std::getline(thermo, header) && std::getline(thermo, row);
+      started = slurp(d / ".dempack.lock") == mine && std::getline(thermo, header) && std::getline(thermo, row);
     }
-    REQUIRE(running);
+    REQUIRE(started);
     CHECK(lock_held(d));
-    CHECK(slurp(d / ".dempack.lock") == std::to_string(pid) + "\n");
+    CHECK(slurp(d / ".dempack.lock") == mine);
     ::kill(pid, SIGTERM);
     int status = 0;
     REQUIRE(::waitpid(pid, &status, 0) == pid);
