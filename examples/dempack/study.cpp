@@ -25,11 +25,13 @@
 #include <sstream>
 #include <thread>
 
+#include <dempack/core/text.hpp>
 #include <dempack/io/atomic_file.hpp>
 #include <dempack/io/checkpoint.hpp>
 #include <dempack/io/study.hpp>
 #include <dempack/setup/time_step.hpp>
 #include <dempack/study/report.hpp>
+#include <dempack/study/time_left.hpp>
 
 #include "cli.hpp"
 #include "commands.hpp"
@@ -224,10 +226,7 @@ std::string made_otherwise(const StudyRun& r, const fs::path& folder) {
     return "its scenario cannot be read (" + std::string(e.what()) + ")";
   }
   if (diffs.empty()) return "";
-  std::string t = "was run with ";
-  for (std::size_t k = 0; k < diffs.size() && k < 5; ++k) t += (k ? "; " : "") + diffs[k];
-  if (diffs.size() > 5) t += "; and " + std::to_string(diffs.size() - 5) + " other parameter(s)";
-  return t + " (" + file.filename().string() + ")";
+  return "was run with " + join_first(diffs, "; ", 5) + " (" + file.filename().string() + ")";
 }
 
 /// Refuses, before any run, the finished or started runs that were made otherwise than the study
@@ -248,12 +247,8 @@ void check_records(const std::vector<const StudyRun*>& runs, const fs::path& dir
     }
   }
   if (first_folder.empty()) return;
-  std::string also;
-  if (!others.empty()) {
-    also = "; so were " + std::to_string(others.size()) + " other run(s): ";
-    for (std::size_t k = 0; k < others.size() && k < 5; ++k) also += (k ? ", " : "") + others[k];
-    if (others.size() > 5) also += ", ...";
-  }
+  const std::string also =
+      others.empty() ? "" : "; so were " + std::to_string(others.size()) + " other run(s): " + join_first(others, ", ", 5);
   throw InputError("scenario", first_folder,
                    first_why + ", not as this study defines it (another dempack version, or an edited scenario)" + also +
                        ". Remove such a folder to run it again, or choose another --out");
@@ -314,23 +309,15 @@ double seconds_left(const fs::path& folder) {
   return cells.size() >= 10 ? study::detail::cell_number(cells[9]) : NAN;
 }
 
-std::string duration_text(double s) {
-  if (!std::isfinite(s)) return "unknown";
-  char buf[64];
-  if (s < 90) std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
-  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  return buf;
-}
-
 class Runner {
  public:
-  /// `earlier_seconds` / `earlier_runs`: the wall time of the selected runs that had finished
-  /// before this session (their summaries), which the time-left estimate starts from.
+  /// `already`: the selected runs that had finished before this session; `earlier_seconds` /
+  /// `earlier_runs`: the wall time of those of them whose summaries give it, which the time-left
+  /// estimate starts from.
   Runner(const Study& study, fs::path dir, std::vector<const StudyRun*> todo, std::size_t jobs, std::uint64_t threads,
-         double earlier_seconds, std::size_t earlier_runs)
+         std::size_t already, double earlier_seconds, std::size_t earlier_runs)
       : study_(study), dir_(std::move(dir)), todo_(std::move(todo)), jobs_(jobs), threads_(threads),
-        earlier_seconds_(earlier_seconds), earlier_runs_(earlier_runs) {}
+        already_(already), earlier_seconds_(earlier_seconds), earlier_runs_(earlier_runs) {}
 
   /// Runs everything in todo_; returns the number of runs that failed.
   std::size_t run() {
@@ -421,29 +408,20 @@ class Runner {
     return any;
   }
 
-  /// One line for the whole study: done / running / left, and the time left. A run's wall time is
-  /// the mean of the finished ones (this session's and the earlier records); a running run's own
-  /// estimate (its thermo.csv) is to its time cap, so it is only an upper bound, and the label
-  /// says so while no run has finished to give the mean.
+  /// One line for the whole study: done (with the runs finished before this session) / running /
+  /// left, and the time left (study/time_left.hpp).
   void progress(std::size_t left) const {
-    const std::size_t finished = done_ + earlier_runs_;
-    const double per_run = finished ? (finished_seconds_ + earlier_seconds_) / double(finished) : NAN;
-    double running_left = 0, running_total = 0;
-    for (const Child& c : running_) {
-      const double elapsed = std::chrono::duration<double>(Clock::now() - c.started).count();
-      const double to_cap = seconds_left(dir_ / "scenarios" / c.run->folder);
-      double l = finished ? std::max(0.0, per_run - elapsed) : to_cap;
-      if (std::isfinite(to_cap)) l = std::min(l, to_cap);
-      running_left += l;
-      running_total += elapsed + l;
-    }
-    const double per_left = finished ? per_run : (running_.empty() ? NAN : running_total / double(running_.size()));
-    const double eta = (running_left + double(left) * per_left) / double(jobs_);
-    const std::string when = finished ? "about " + duration_text(eta) : "at most " + duration_text(eta) + " (to the time cap)";
+    std::vector<study::RunningRun> running;
+    for (const Child& c : running_)
+      running.push_back({std::chrono::duration<double>(Clock::now() - c.started).count(),
+                         seconds_left(dir_ / "scenarios" / c.run->folder)});
+    const study::TimeLeft t = study::estimate_time_left(done_ + earlier_runs_, finished_seconds_ + earlier_seconds_,
+                                                        running, left, jobs_);
     // On a terminal the line is rewritten in place; in a log each update is a line of its own.
-    std::fprintf(stderr, "%sstudy '%s': %zu done, %zu running, %zu left%s; %s left%s", tty_ ? "\r\033[K" : "",
-                 study_.name.c_str(), done_, running_.size(), left,
-                 failed_ ? (", " + std::to_string(failed_) + " failed").c_str() : "", when.c_str(), tty_ ? "" : "\n");
+    std::fprintf(stderr, "%sstudy '%s': %zu of %zu done, %zu running, %zu left%s; %s%s", tty_ ? "\r\033[K" : "",
+                 study_.name.c_str(), done_ + already_, already_ + todo_.size(), running_.size(), left,
+                 failed_ ? (", " + std::to_string(failed_) + " failed").c_str() : "", study::time_left_text(t).c_str(),
+                 tty_ ? "" : "\n");
   }
 
   const Study& study_;
@@ -454,6 +432,7 @@ class Runner {
   std::vector<Child> running_;
   std::size_t done_ = 0, failed_ = 0, busy_ = 0;
   double finished_seconds_ = 0;
+  std::size_t already_ = 0;
   double earlier_seconds_ = 0;
   std::size_t earlier_runs_ = 0;
   bool forwarded_ = false;
@@ -573,7 +552,7 @@ int run_study(const std::vector<std::string>& argv) {
     std::signal(SIGINT, on_study_signal);
     std::signal(SIGTERM, on_study_signal);
     Runner runner(study, dir, todo, static_cast<std::size_t>(jobs), static_cast<std::uint64_t>(threads),
-                  already_seconds, timed);
+                  already, already_seconds, timed);
     failed = runner.run();
     interrupted = runner.interrupted();
     if (runner.busy())

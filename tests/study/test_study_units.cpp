@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include <dempack/core/text.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/study.hpp>
 #include <dempack/study/paper_tables.hpp>
 #include <dempack/study/report.hpp>
 #include <dempack/study/statistics.hpp>
+#include <dempack/study/time_left.hpp>
 
 using dempack::InputError;
 using dempack::Study;
@@ -88,6 +90,57 @@ TEST_CASE("the report names the finished runs analysed by an older dempack") {
   CHECK(warning.find(runs[1].folder) == std::string::npos);
   records[0].reset();   // unfinished runs are not records
   CHECK(dempack::study::detail::older_analyses(runs, records).empty());
+}
+
+TEST_CASE("the older-analyses warning names five runs and counts the rest") {
+  const auto runs = Study::paper_grid().runs();
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  for (std::size_t k = 0; k < 7; ++k) records[k] = dempack::study::RunRecord{};   // version 1
+  const std::string warning = dempack::study::detail::older_analyses(runs, records);
+  CHECK(warning.find("7 finished run(s)") == 0);
+  CHECK(warning.find(runs[4].folder + ", and 2 more") != std::string::npos);
+  CHECK(warning.find(runs[5].folder) == std::string::npos);
+}
+
+TEST_CASE("join_first: the first items, then a count of the rest") {
+  using dempack::join_first;
+  CHECK(join_first({}, ", ", 5).empty());
+  CHECK(join_first({"a"}, ", ", 5) == "a");
+  CHECK(join_first({"a", "b", "c"}, "; ", 3) == "a; b; c");
+  CHECK(join_first({"a", "b", "c", "d"}, "; ", 2) == "a; b; and 2 more");
+  CHECK(join_first({"a", "b"}, ", ", 0) == "and 2 more");
+}
+
+TEST_CASE("time left: from the mean of the finished runs, shared among the jobs") {
+  using dempack::study::estimate_time_left;
+  using dempack::study::RunningRun;
+  // 4 runs took 400 s: 100 s each. One running for 30 s (60 s to its cap: the cap does not bind),
+  // 3 waiting: (70 + 300) / 1 job.
+  auto t = estimate_time_left(4, 400.0, {RunningRun{30.0, 60.0 * 10}}, 3, 1);
+  CHECK_FALSE(t.upper_bound);
+  CHECK(t.seconds == doctest::Approx(370.0));
+  // Two jobs halve it; a run past the mean counts 0, one whose cap is near counts to its cap.
+  t = estimate_time_left(4, 400.0, {RunningRun{150.0, 500.0}, RunningRun{10.0, 20.0}}, 2, 2);
+  CHECK(t.seconds == doctest::Approx((0.0 + 20.0 + 200.0) / 2));
+  // Nothing left: zero, not unknown.
+  CHECK(estimate_time_left(4, 400.0, {}, 0, 1).seconds == 0.0);
+  CHECK(dempack::study::time_left_text(estimate_time_left(4, 400.0, {}, 54, 1)) == "about 1.5 h left");
+}
+
+TEST_CASE("time left: before any run finishes, an upper bound from the runs' time to their caps") {
+  using dempack::study::estimate_time_left;
+  using dempack::study::RunningRun;
+  // Two runs 100 s in, 900 and 1100 s from their caps: each will take 1100 s at most on average,
+  // and the 2 waiting as long; 2 jobs.
+  const auto t = estimate_time_left(0, 0.0, {RunningRun{100.0, 900.0}, RunningRun{100.0, 1100.0}}, 2, 2);
+  CHECK(t.upper_bound);
+  CHECK(t.seconds == doctest::Approx((900.0 + 1100.0 + 2 * 1100.0) / 2));
+  CHECK(dempack::study::time_left_text(t) == "at most 35 min left (to the time cap)");
+  // A run that has not reported yet, or no run at all: unknown, and said so.
+  const auto unknown = estimate_time_left(0, 0.0, {RunningRun{5.0, NAN}}, 5, 1);
+  CHECK(std::isnan(unknown.seconds));
+  CHECK(dempack::study::time_left_text(unknown) == "time left unknown until a run reports");
+  CHECK(std::isnan(estimate_time_left(0, 0.0, {}, 5, 1).seconds));
 }
 
 TEST_CASE("md_cell: a cell short of its replicates says how many it has") {

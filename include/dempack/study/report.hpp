@@ -27,6 +27,7 @@
 #include <vector>
 
 #include <dempack/analysis/analysis_version.hpp>
+#include <dempack/core/text.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/study.hpp>
 #include <dempack/study/paper_tables.hpp>
@@ -591,16 +592,14 @@ inline std::string fix_separators(const std::string& text) {
 /// may mean something else (version 1: net forces without cohesion across gaps).
 inline std::string older_analyses(const std::vector<StudyRun>& runs,
                                   const std::vector<std::optional<RunRecord>>& records) {
-  std::string names;
-  std::size_t n = 0;
+  std::vector<std::string> names;
   for (std::size_t k = 0; k < runs.size(); ++k)
-    if (records[k] && records[k]->analysis_version != analysis::analysis_version) {
-      if (n++ < 5) names += (names.empty() ? "" : ", ") + runs[k].folder;
-    }
-  if (n == 0) return "";
-  return std::to_string(n) + " finished run(s) were analysed by an older dempack (analysis version other than " +
+    if (records[k] && records[k]->analysis_version != analysis::analysis_version) names.push_back(runs[k].folder);
+  if (names.empty()) return "";
+  return std::to_string(names.size()) +
+         " finished run(s) were analysed by an older dempack (analysis version other than " +
          std::to_string(analysis::analysis_version) + ", or none: runs analysed before 2026-12-18 do not record it): " +
-         names + (n > 5 ? ", ..." : "") +
+         join_first(names, ", ", 5) +
          ". Runs analysed before commit 021c2f2 (2026-12-16) left cohesion across gaps out of a particle's net "
          "force, so their mean_net_force_N differs in van der Waals cells; rerun those (remove their folders) before "
          "comparing that quantity";
