@@ -102,6 +102,20 @@ TEST_CASE("the older-analyses warning names five runs and counts the rest") {
   CHECK(warning.find(runs[5].folder) == std::string::npos);
 }
 
+TEST_CASE("the report counts how the runs stopped and names those at the time cap") {
+  const auto runs = Study::paper_grid().runs();
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  CHECK(dempack::study::detail::stop_reasons(runs, records).empty());   // nothing finished
+  for (std::size_t k = 0; k < 4; ++k) {
+    records[k] = dempack::study::RunRecord{};
+    records[k]->stop_reason = k == 2 ? "time_cap" : "unbalanced_force+kinetic_energy";
+  }
+  const std::string text = dempack::study::detail::stop_reasons(runs, records);
+  CHECK(text.find("unbalanced_force+kinetic_energy: 3, time_cap: 1.") != std::string::npos);
+  CHECK(text.find("not met: " + runs[2].folder + " (") != std::string::npos);
+  CHECK(text.find(runs[0].folder) == std::string::npos);
+}
+
 TEST_CASE("join_first: the first items, then a count of the rest") {
   using dempack::join_first;
   CHECK(join_first({}, ", ", 5).empty());

@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <dempack/analysis/analysis_version.hpp>
@@ -605,6 +606,31 @@ inline std::string older_analyses(const std::vector<StudyRun>& runs,
          "comparing that quantity";
 }
 
+/// How the finished runs stopped, for tables.md ("" if none finished): the count per stop reason
+/// (the summary's stop_reason, in order of first appearance), and the runs that went to the time
+/// cap by name, since the settled-bed rule was not met in them.
+inline std::string stop_reasons(const std::vector<StudyRun>& runs,
+                                const std::vector<std::optional<RunRecord>>& records) {
+  std::vector<std::pair<std::string, std::size_t>> counts;
+  std::vector<std::string> capped;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (!records[k]) continue;
+    const std::string reason = records[k]->stop_reason.empty() ? "unknown" : records[k]->stop_reason;
+    auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == reason; });
+    if (it == counts.end()) counts.emplace_back(reason, 1);
+    else ++it->second;
+    if (reason == "time_cap") capped.push_back(runs[k].folder);
+  }
+  if (counts.empty()) return "";
+  std::vector<std::string> parts;
+  for (const auto& [reason, n] : counts) parts.push_back(reason + ": " + std::to_string(n));
+  std::string text = "How the runs stopped (summary.json's stop_reason): " + join_first(parts, ", ", parts.size()) + ".";
+  if (!capped.empty())
+    text += " At the time cap, the settled-bed rule not met: " + join_first(capped, ", ", 5) +
+            " (the packing at the cap is what docs/STOPPING.md validates the rule against).";
+  return text;
+}
+
 }  // namespace detail
 
 /// Writes every report file of the study into `dir`. `runs` are all the study's runs, `records`
@@ -640,6 +666,7 @@ inline std::string write_report(const Study& s, const std::vector<StudyRun>& run
      << ".\n";
   const std::string older = detail::older_analyses(runs, records);
   if (!older.empty()) md << "\n**" << older << "**\n";
+  if (const std::string stops = detail::stop_reasons(runs, records); !stops.empty()) md << "\n" << stops << "\n";
   const PaperAxes pa(s);
   if (pa.complete()) detail::write_paper_tables(s, pa, cells, md, dir);
   else detail::write_generic_tables(s, cells, md);
