@@ -681,8 +681,8 @@ def plot_rdf_paper(s: Study, radius: str, stem: str, written: list[Path]) -> Non
     save(fig, s.dir / "figures", stem, written)
 
 
-def force_replicates(s: Study, labels: dict[str, str]) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(f_mid/<f>, density per unit f/<f>) per replicate of kind 'pair' in the grid cell `labels`.
+def force_replicates(s: Study, labels: dict[str, str]) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """(replicate, f_mid/<f>, density per unit f/<f>) per replicate of kind 'pair' in the grid cell `labels`.
 
     Each replicate keeps its own bins (they differ: 50 bins between its own min and max force);
     <f> is recovered from f_mid_over_mean. Empty histograms (no contacts, f_mid_over_mean nan) are left out."""
@@ -695,13 +695,13 @@ def force_replicates(s: Study, labels: dict[str, str]) -> list[tuple[np.ndarray,
                  0.5 * (t.number(r, "f_lo_N", line) + t.number(r, "f_hi_N", line)),
                  t.number(r, "probability_density_per_N", line, True)))
     out = []
-    for rows in reps.values():
+    for rep, rows in reps.items():
         x, mid, dens = (np.array(c) for c in zip(*rows))
         ok = np.isfinite(x) & (x != 0)
         if ok.any() and np.nansum(dens) > 0:
             mean_f = abs(float(np.median(mid[ok] / x[ok])))
             order = np.argsort(x)
-            out.append((x[order], dens[order] * mean_f))
+            out.append((rep, x[order], dens[order] * mean_f))
     return out
 
 
@@ -715,10 +715,12 @@ def plot_force_paper(s: Study, radius: str, dist: str, stem: str, written: list[
         ax = axs[i][j]
         # Replicates overlaid on their own bins: averaging would need re-binning, whose partial
         # bin overlaps put spurious near-zero values into the sparse tail on a log axis.
-        for k, (x, y) in enumerate(force_replicates(s, dict(radius=radius, distribution=dist, model=m,
-                                                            cohesion=c))):
+        # Labelled and coloured by the replicate's own number, so that a replicate missing from
+        # one panel shifts no other's name or colour.
+        for rep, x, y in force_replicates(s, dict(radius=radius, distribution=dist, model=m, cohesion=c)):
+            k = int(rep) - 1 if rep.isdigit() else 0
             ax.plot(x, np.where(y > 0, y, np.nan), color=f"C{k % 10}", marker="o", ms=2, lw=0.9, alpha=0.85,
-                    label=f"replicate {k + 1}")
+                    label=f"replicate {rep}")
             all_y.append(y)
         ax.set_title(f"{panel_letter(i * axs.shape[1] + j)} {s.shown('model', m)}, {s.shown('cohesion', c)}",
                      loc="left")

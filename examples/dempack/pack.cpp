@@ -42,6 +42,7 @@
 #include "commands.hpp"
 #include "figures.hpp"
 #include "folder_lock.hpp"
+#include "stop_signals.hpp"
 
 namespace dempack::cli {
 
@@ -621,8 +622,7 @@ int run_pack(const std::vector<std::string>& argv) {
   if (s.run.threads > 0) omp_set_num_threads(static_cast<int>(s.run.threads));
 #endif
   report_start(s, start, ts, sizes);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  on_stop_signals(on_signal);
   const int status = std::visit(
       [&](auto tag) {
         using M = typename decltype(tag)::type;

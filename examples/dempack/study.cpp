@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -37,6 +38,7 @@
 #include "commands.hpp"
 #include "figures.hpp"
 #include "folder_lock.hpp"
+#include "stop_signals.hpp"
 
 namespace dempack::cli {
 
@@ -152,12 +154,17 @@ Study build_study(const Args& a) {
   if (a.has("--quick")) study.make_quick();
   if (a.has("--reduced")) study.make_reduced();
   for (const std::string& s : a.all("--set")) {
-    // The axes are applied after --set: an override of an axis key would be silently undone.
+    // The axes are applied after --set: an override of a key that an axis sets would be silently
+    // undone in the runs of that axis value.
     const std::string key = s.substr(0, s.find('='));
     for (const auto& axis : study.axes)
       if (!axis.key.empty() && axis.key == key)
         throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
                                          axis.name + "=<label> to choose its values");
+    if (const std::string by = study.axis_setting(key); !by.empty())
+      throw InputError("--set", s, "sets a key that the study's condition " + by +
+                                       " sets itself, after --set: it would be undone there; change it in a study file's "
+                                       "axis instead (dempack study --print shows the grid)");
     study.set.push_back(s);
   }
   if (a.has("--replicates")) {
@@ -194,7 +201,8 @@ void claim_folder(const Study& study, const fs::path& dir) {
   fs::create_directories(dir / "scenarios");
   fs::create_directories(dir / "logs");
   if (claimed) return;
-  std::ofstream(file) << text;
+  // Atomically: a study killed while writing it, or a second shard reading it, never sees half.
+  io::write_file_atomically(file, text, "study");
 }
 
 enum class RunState { finished, resumable, fresh };
@@ -299,14 +307,21 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads) {
   return pid;
 }
 
-/// Seconds of wall time a running run still needs, from the last row of its thermo.csv.
-double seconds_left(const fs::path& folder) {
+/// Wall seconds a running run would need to reach its time cap at its present pace, from the last
+/// row of its thermo.csv (NaN before the first). Not the row's own wall_time_left_s, which is
+/// sooner where the mean speed is extrapolated to the paper's threshold: the study's "at most"
+/// needs a bound.
+double seconds_to_cap(const fs::path& folder, const Scenario& s) {
   std::ifstream in(folder / "thermo.csv");
   std::string line, last;
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   const auto cells = study::detail::split_csv_line(last);
-  return cells.size() >= 10 ? study::detail::cell_number(cells[9]) : NAN;
+  if (cells.size() < 10) return NAN;
+  const double time = study::detail::cell_number(cells[1]), rate = study::detail::cell_number(cells[7]);
+  if (!(rate > 0)) return NAN;
+  const double steps = std::max(0.0, s.run.max_time - time) / s.run.dt;
+  return steps * static_cast<double>(s.particles.count) / rate;
 }
 
 class Runner {
@@ -319,8 +334,24 @@ class Runner {
       : study_(study), dir_(std::move(dir)), todo_(std::move(todo)), jobs_(jobs), threads_(threads),
         already_(already), earlier_seconds_(earlier_seconds), earlier_runs_(earlier_runs) {}
 
-  /// Runs everything in todo_; returns the number of runs that failed.
+  /// Runs everything in todo_; returns the number of runs that failed. Should the study itself
+  /// fail meanwhile (a launch, a record it cannot read), the running scenarios are stopped first:
+  /// each writes its checkpoint, and none is left going without its study.
   std::size_t run() {
+    try {
+      return run_all();
+    } catch (...) {
+      stop_children();
+      throw;
+    }
+  }
+
+  bool interrupted() const { return g_study_signal != 0; }
+  /// The runs not started because another process held their folder.
+  std::size_t busy() const { return busy_; }
+
+ private:
+  std::size_t run_all() {
     std::size_t next = 0;
     auto last_line = Clock::now();
     while (next < todo_.size() || !running_.empty()) {
@@ -347,11 +378,16 @@ class Runner {
     return failed_;
   }
 
-  bool interrupted() const { return g_study_signal != 0; }
-  /// The runs not started because another process held their folder.
-  std::size_t busy() const { return busy_; }
+  void stop_children() noexcept {
+    for (const Child& c : running_) ::kill(c.pid, SIGTERM);
+    for (const Child& c : running_) {
+      int status = 0;
+      while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+    running_.clear();
+  }
 
- private:
   void forward_signal() {
     for (const Child& c : running_) ::kill(c.pid, SIGTERM);   // each writes a checkpoint and stops
     forwarded_ = true;
@@ -414,7 +450,7 @@ class Runner {
     std::vector<study::RunningRun> running;
     for (const Child& c : running_)
       running.push_back({std::chrono::duration<double>(Clock::now() - c.started).count(),
-                         seconds_left(dir_ / "scenarios" / c.run->folder)});
+                         seconds_to_cap(dir_ / "scenarios" / c.run->folder, c.run->scenario)});
     const study::TimeLeft t = study::estimate_time_left(done_ + earlier_runs_, finished_seconds_ + earlier_seconds_,
                                                         running, left, jobs_);
     // On a terminal the line is rewritten in place; in a log each update is a line of its own.
@@ -549,8 +585,7 @@ int run_study(const std::vector<std::string>& argv) {
               << already << " already finished, " << todo.size() << " to run, " << jobs << " at a time x " << threads
               << " thread(s); folder " << dir.string() << "/\n";
     if (!study.physics_note.empty()) std::cerr << "dempack study: " << study.physics_note << "\n";
-    std::signal(SIGINT, on_study_signal);
-    std::signal(SIGTERM, on_study_signal);
+    on_stop_signals(on_study_signal);
     Runner runner(study, dir, todo, static_cast<std::size_t>(jobs), static_cast<std::uint64_t>(threads),
                   already, already_seconds, timed);
     failed = runner.run();

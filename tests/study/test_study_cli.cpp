@@ -152,6 +152,9 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--set", "run.dt=1e-6"}, "dt");
   check({"--set", "particles.count=0"}, "particles.count");
   check({"--set", "particles.mean_radius=1e-4"}, "--only radius");   // an axis key: each run sets it
+  // Keys a condition sets, in its `set` or its `when`: the override would be undone there.
+  check({"--set", "model.cohesion=vdw"}, "condition cohesion=");
+  check({"--reading", "surface-energy", "--set", "material.surface_energy=0.5"}, "material.surface_energy=0.5");
   check({"--quick", "--reduced"}, "--quick");
   check({"no_such_study.toml"}, "no_such_study.toml");
   std::ofstream("broken_study.toml") << "name = \"b\"\n[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [1e-4, \n";

@@ -3,13 +3,16 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <dempack/analysis/analysis_version.hpp>
 #include <dempack/core/text.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/study.hpp>
@@ -102,6 +105,34 @@ TEST_CASE("the older-analyses warning names five runs and counts the rest") {
   CHECK(warning.find(runs[5].folder) == std::string::npos);
 }
 
+TEST_CASE("a cell leaves out the net force of older analyses where van der Waals acts, and nothing else") {
+  using dempack::study::detail::quantity_index;
+  Study study = Study::paper_grid();
+  study.replicates = 2;
+  const auto runs = study.runs();
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  const auto fill = [&](std::size_t k, int version) {
+    records[k] = dempack::study::RunRecord{};
+    records[k]->analysis_version = version;
+    records[k]->values.assign(dempack::study::quantities().size(), 0.5 + 0.01 * double(k));
+  };
+  // Runs 0, 1: a Hertz + sJKR + vdW cell; the first found in a grid cell without vdW.
+  REQUIRE(runs[0].scenario.model.cohesion == "sjkr+vdw");
+  std::size_t plain = 0;
+  while (runs[plain].scenario.model.cohesion.find("vdw") != std::string::npos) ++plain;
+  fill(0, 1);
+  fill(1, dempack::analysis::analysis_version);
+  fill(plain, 1);
+  fill(plain + 1, 1);
+  const auto cells = dempack::study::make_cells(study, runs, records);
+  const std::size_t net = quantity_index("mean_net_force_N"), porosity = quantity_index("porosity");
+  CHECK(cells[0].estimate[porosity].count == 2);
+  CHECK(cells[0].estimate[net].count == 1);
+  CHECK(cells[0].estimate[net].mean == doctest::Approx(0.51));
+  const auto& other = cells[plain / 2];
+  CHECK(other.estimate[net].count == 2);
+}
+
 TEST_CASE("the report counts how the runs stopped and names those at the time cap") {
   const auto runs = Study::paper_grid().runs();
   std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
@@ -133,9 +164,13 @@ TEST_CASE("time left: from the mean of the finished runs, shared among the jobs"
   auto t = estimate_time_left(4, 400.0, {RunningRun{30.0, 60.0 * 10}}, 3, 1);
   CHECK_FALSE(t.upper_bound);
   CHECK(t.seconds == doctest::Approx(370.0));
-  // Two jobs halve it; a run past the mean counts 0, one whose cap is near counts to its cap.
+  // Two jobs: a run past the mean has 0 left, one whose cap is near has the time to its cap; the
+  // two waiting runs go to the job free first, then to the other: max(0 + 100, 20 + 100).
   t = estimate_time_left(4, 400.0, {RunningRun{150.0, 500.0}, RunningRun{10.0, 20.0}}, 2, 2);
-  CHECK(t.seconds == doctest::Approx((0.0 + 20.0 + 200.0) / 2));
+  CHECK(t.seconds == doctest::Approx(120.0));
+  // Fewer runs than jobs: as long as the longest, not the sum shared among the jobs.
+  CHECK(estimate_time_left(4, 400.0, {RunningRun{10.0, 1e4}}, 0, 4).seconds == doctest::Approx(90.0));
+  CHECK(estimate_time_left(0, 0.0, {RunningRun{100.0, 3600.0}}, 0, 4).seconds == doctest::Approx(3600.0));
   // Nothing left: zero, not unknown.
   CHECK(estimate_time_left(4, 400.0, {}, 0, 1).seconds == 0.0);
   CHECK(dempack::study::time_left_text(estimate_time_left(4, 400.0, {}, 54, 1)) == "about 1.5 h left");
@@ -144,12 +179,12 @@ TEST_CASE("time left: from the mean of the finished runs, shared among the jobs"
 TEST_CASE("time left: before any run finishes, an upper bound from the runs' time to their caps") {
   using dempack::study::estimate_time_left;
   using dempack::study::RunningRun;
-  // Two runs 100 s in, 900 and 1100 s from their caps: each will take 1100 s at most on average,
-  // and the 2 waiting as long; 2 jobs.
+  // Two runs 100 s in, 900 and 1100 s from their caps: runs take 1100 s at most on average, so
+  // the 2 waiting ones as long, one after each running run; 2 jobs: max(900, 1100) + 1100.
   const auto t = estimate_time_left(0, 0.0, {RunningRun{100.0, 900.0}, RunningRun{100.0, 1100.0}}, 2, 2);
   CHECK(t.upper_bound);
-  CHECK(t.seconds == doctest::Approx((900.0 + 1100.0 + 2 * 1100.0) / 2));
-  CHECK(dempack::study::time_left_text(t) == "at most 35 min left (to the time cap)");
+  CHECK(t.seconds == doctest::Approx(2200.0));
+  CHECK(dempack::study::time_left_text(t) == "at most 37 min left (to the time cap)");
   // A run that has not reported yet, or no run at all: unknown, and said so.
   const auto unknown = estimate_time_left(0, 0.0, {RunningRun{5.0, NAN}}, 5, 1);
   CHECK(std::isnan(unknown.seconds));
@@ -163,6 +198,29 @@ TEST_CASE("md_cell: a cell short of its replicates says how many it has") {
   CHECK(md_cell(two, 0.454, 3, 3).find("(n = 2/3)") != std::string::npos);
   CHECK(md_cell(two, 0.454, 3, 2).find("(n = ") == std::string::npos);
   CHECK(md_cell(dempack::study::estimate({}), 0.454, 3, 3).find("no finished run") == 0);
+  CHECK(md_cell(dempack::study::estimate({}), 0.454, 3, 3, "not run").find("not run (paper 0.454)") == 0);
+}
+
+TEST_CASE("a table says which of its cells the study does not run, and which have no value") {
+  Study study = Study::paper_grid();
+  study.set_cohesion_reading("surface-energy");   // full JKR has no Hooke form: those cells are skipped
+  const auto runs = study.runs();
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  std::size_t hooke = 0;
+  while (runs[hooke].scenario.model.normal != "hooke") ++hooke;
+  REQUIRE(runs[hooke].scenario.model.cohesion == "none");
+  records[hooke] = dempack::study::RunRecord{};
+  records[hooke]->values.assign(dempack::study::quantities().size(), 0.4);
+  records[hooke]->values[dempack::study::detail::quantity_index("mean_net_force_N")] = NAN;
+  const std::filesystem::path dir = "report_skipped_cells";
+  std::filesystem::remove_all(dir);
+  dempack::study::write_report(study, runs, records, dir);
+  std::ifstream in(dir / "tables.md");
+  const std::string tables((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(tables.find("not run (not in this study's grid)") != std::string::npos);   // Hooke + JKR
+  CHECK(tables.find("n/a (not measured in its runs)") != std::string::npos);       // the NaN net force
+  CHECK(tables.find("no finished run") != std::string::npos);                      // the other radii
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("the embedded paper tables are data/paper_tables.csv, 180 values") {
@@ -259,6 +317,40 @@ TEST_CASE("--reading: the surface-energy reading is Hertz + full JKR at 0.28 J/m
   liggghts.set_cohesion_reading("liggghts");
   CHECK(liggghts.to_toml() == Study::paper_grid().to_toml());
   CHECK_THROWS_AS(Study::paper_grid().set_cohesion_reading("dmt"), InputError);
+}
+
+TEST_CASE("grid points whose labels join to the same folder name are refused") {
+  // Labels may hold '_', the folders' separator: x_y + z and x + y_z both give x_y_z.
+  const char* text = R"(name = "clash"
+[[axis]]
+name = "a"
+[[axis.condition]]
+label = "x_y"
+set = []
+[[axis.condition]]
+label = "x"
+set = []
+[[axis]]
+name = "b"
+[[axis.condition]]
+label = "z"
+set = []
+[[axis.condition]]
+label = "y_z"
+set = []
+)";
+  const Study s = Study::parse_toml(text, "clash.toml", ".");
+  CHECK_THROWS_WITH_AS(s.runs(), doctest::Contains("x_y_z_rep1"), InputError);
+}
+
+TEST_CASE("axis_setting names the condition that sets a key, in its set or its when") {
+  const Study s = Study::paper_grid();
+  CHECK(s.axis_setting("model.normal").find("model=") == 0);
+  CHECK(s.axis_setting("model.cohesion").find("cohesion=") == 0);   // "none" sets it; "cohesion" in its when
+  CHECK(s.axis_setting("run.dt").empty());
+  Study jkr = Study::paper_grid();
+  jkr.set_cohesion_reading("surface-energy");
+  CHECK_FALSE(jkr.axis_setting("material.surface_energy").empty());
 }
 
 TEST_CASE("a skip naming no axis or value is refused, naming the condition") {

@@ -40,6 +40,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <map>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -125,6 +126,10 @@ struct Study {
   std::vector<StudyRun> runs() const;
   /// The folder name of a grid point and replicate.
   std::string folder_name(const std::vector<std::size_t>& value, std::uint64_t replicate) const;
+  /// "axis=label" of the first axis value whose `set` or `when` overrides scenario key `key`
+  /// ("section.name"), or "" if none does. The axes are applied after the study's own overrides,
+  /// so an override of such a key on the whole study would be undone wherever that value runs.
+  std::string axis_setting(std::string_view key) const;
 
   /// The readings of Table 1's cohesion numbers that the embedded grid's cohesion axis can hold:
   /// "liggghts" (the default: the paper's Eq. 7-10 as LIGGGHTS takes them, Hertz sJKR + vdW,
@@ -134,10 +139,11 @@ struct Study {
   /// gains the reading (its folder differs from the default study's).
   void set_cohesion_reading(std::string_view reading);
 
+  /// Whether a grid point is excluded by a `skip` of one of its values (it has no runs).
+  bool skipped(const std::vector<std::size_t>& value) const;
+
  private:
   void validate_axes() const;
-  /// Whether a grid point is excluded by a `skip` of one of its values.
-  bool skipped(const std::vector<std::size_t>& value) const;
 };
 
 namespace detail {
@@ -526,6 +532,21 @@ inline void Study::validate_axes() const {
     }
 }
 
+inline std::string Study::axis_setting(std::string_view key) const {
+  const auto writes = [&](const std::vector<std::string>& overrides) {
+    for (const std::string& o : overrides)
+      if (std::string_view(o).substr(0, o.find('=')) == key) return true;
+    return false;
+  };
+  for (const StudyAxis& axis : axes)
+    for (const StudyValue& v : axis.values) {
+      bool any = writes(v.set);
+      for (const auto& w : v.when) any = any || writes(w.second);
+      if (any) return axis.name + "=" + v.label;
+    }
+  return "";
+}
+
 inline bool Study::skipped(const std::vector<std::size_t>& value) const {
   for (std::size_t a = 0; a < axes.size(); ++a)
     for (const auto& cond : axes[a].values[value[a]].skip) {
@@ -572,6 +593,13 @@ inline std::vector<StudyRun> Study::runs() const {
     while (a > 0 && ++idx[a - 1] == axes[a - 1].values.size()) idx[--a] = 0;
     if (a == 0) break;
   }
+  // Labels may hold '_', the folder names' separator: two grid points could share one folder.
+  std::map<std::string_view, std::size_t> seen;
+  for (const StudyRun& r : out)
+    if (const auto [it, fresh] = seen.emplace(r.folder, r.index); !fresh)
+      throw InputError("axis labels", r.folder,
+                       "two runs of the grid would share this folder (runs " + std::to_string(it->second + 1) +
+                           " and " + std::to_string(r.index + 1) + "); rename a label so that the names differ");
   return out;
 }
 

@@ -253,21 +253,38 @@ inline double paper_value_of(const Study& s, const PaperAxes& pa, const std::vec
   return paper_value(label(pa.im), label(pa.ic), label(pa.ir), label(pa.id), paper_q).value;
 }
 
-/// Groups the records (parallel to `runs`; nullopt = not finished) into cells, in grid order.
+/// Whether record r of run `run` holds quantity q in another meaning than this analysis gives it:
+/// before analysis version 2 a particle's net force left out van der Waals across gaps, so
+/// mean_net_force_N differs where vdW acts (elsewhere the two versions agree).
+inline bool older_meaning(const StudyRun& run, const RunRecord& r, std::size_t q) {
+  return r.analysis_version < 2 && quantities()[q].name == "mean_net_force_N" &&
+         run.scenario.model.cohesion.find("vdw") != std::string::npos;
+}
+
+/// Groups the records (parallel to `runs`; nullopt = not finished) into cells, in grid order. A
+/// value of an older meaning (older_meaning) is left out of its cell's estimate.
 inline std::vector<Cell> make_cells(const Study& s, const std::vector<StudyRun>& runs,
                                     const std::vector<std::optional<RunRecord>>& records) {
   std::vector<Cell> cells;
+  std::vector<std::vector<const StudyRun*>> cell_runs;   // parallel to each cell's replicates
   const PaperAxes pa(s);
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (cells.empty() || cells.back().value != runs[k].value) cells.push_back({runs[k].value, {}, {}, {}});
-    if (records[k]) cells.back().replicates.push_back(&*records[k]);
+    if (cells.empty() || cells.back().value != runs[k].value) {
+      cells.push_back({runs[k].value, {}, {}, {}});
+      cell_runs.emplace_back();
+    }
+    if (records[k]) {
+      cells.back().replicates.push_back(&*records[k]);
+      cell_runs.back().push_back(&runs[k]);
+    }
   }
-  for (Cell& c : cells)
+  for (std::size_t c = 0; c < cells.size(); ++c)
     for (std::size_t q = 0; q < quantities().size(); ++q) {
       std::vector<double> v;
-      for (const RunRecord* r : c.replicates) v.push_back(r->values[q]);
-      c.estimate.push_back(estimate(v));
-      c.paper.push_back(paper_value_of(s, pa, c.value, quantities()[q].name));
+      for (std::size_t m = 0; m < cells[c].replicates.size(); ++m)
+        if (!older_meaning(*cell_runs[c][m], *cells[c].replicates[m], q)) v.push_back(cells[c].replicates[m]->values[q]);
+      cells[c].estimate.push_back(estimate(v));
+      cells[c].paper.push_back(paper_value_of(s, pa, cells[c].value, quantities()[q].name));
     }
   return cells;
 }
@@ -398,8 +415,10 @@ inline void write_curves(const Study& s, const std::vector<StudyRun>& runs,
 
 /// A Markdown cell: dempack's value with its CI, the paper's, and their difference in CIs; a cell
 /// with fewer than `replicates` values says how many it has (its t factor is larger).
-inline std::string md_cell(const Estimate& e, double paper, int digits, std::size_t replicates) {
-  std::string s = e.count == 0 ? "no finished run" : short_num(e.mean, digits);
+/// `empty`: what a cell without a value says (no run finished, none defined, none measured).
+inline std::string md_cell(const Estimate& e, double paper, int digits, std::size_t replicates,
+                           std::string_view empty = "no finished run") {
+  std::string s = e.count == 0 ? std::string(empty) : short_num(e.mean, digits);
   if (!std::isnan(e.half_width)) s += " ± " + short_num(e.half_width, 2);
   if (e.count > 0 && e.count < replicates)
     s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
@@ -547,7 +566,12 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
           const Cell* c = rows[r][k];
           const Estimate e = c ? c->estimate[qi] : Estimate{};
           const double paper = paper_value_of(s, pa, point(r, d, group.second), group.first);
-          line.append(" ").append(md_cell(e, paper, 3, s.replicates)).append(" |");
+          // Why a cell is empty: the study does not run that grid point (a skip, such as full JKR's
+          // Hooke cells), its runs measured no value, or none has finished yet.
+          const std::string_view empty = s.skipped(point(r, d, group.second)) ? "not run (not in this study's grid)"
+                                         : c ? "n/a (not measured in its runs)"
+                                             : "no finished run";
+          line.append(" ").append(md_cell(e, paper, 3, s.replicates, empty)).append(" |");
           csv_row.insert(csv_row.end(), {num(e.mean), num(e.half_width), num(paper), num(diff_over_ci(e, paper))});
         }
       }
@@ -602,8 +626,8 @@ inline std::string older_analyses(const std::vector<StudyRun>& runs,
          std::to_string(analysis::analysis_version) + ", or none: runs analysed before 2026-12-18 do not record it): " +
          join_first(names, ", ", 5) +
          ". Runs analysed before commit 021c2f2 (2026-12-16) left cohesion across gaps out of a particle's net "
-         "force, so their mean_net_force_N differs in van der Waals cells; rerun those (remove their folders) before "
-         "comparing that quantity";
+         "force, so their mean_net_force_N differs in van der Waals cells: the tables leave that value of theirs "
+         "out there (rerun them, removing their folders, to have it)";
 }
 
 /// How the finished runs stopped, for tables.md ("" if none finished): the count per stop reason

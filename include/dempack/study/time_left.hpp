@@ -15,8 +15,8 @@
 
 namespace dempack::study {
 
-/// A run in progress: seconds since it started, and its own estimate of the seconds to its time
-/// cap (NaN while it has reported none).
+/// A run in progress: seconds since it started, and the wall seconds it would take to reach its
+/// time cap at its present pace (NaN while it has reported none).
 struct RunningRun {
   double elapsed_s = 0;
   double to_cap_s = NAN;
@@ -28,22 +28,28 @@ struct TimeLeft {
 };
 
 /// `finished_runs` runs took `finished_seconds` together; `running` are under way; `left` have not
-/// started; `jobs` run side by side.
+/// started; `jobs` run side by side. The runs left go, one by one, to whichever job is free first
+/// (as the study launches them), and the estimate is when the last job ends: a study of fewer
+/// runs than jobs takes as long as its longest run, not the sum over the jobs.
 inline TimeLeft estimate_time_left(std::size_t finished_runs, double finished_seconds,
                                    const std::vector<RunningRun>& running, std::size_t left, std::size_t jobs) {
   const bool from_mean = finished_runs > 0;
   const double per_run = from_mean ? finished_seconds / double(finished_runs) : NAN;
-  double running_left = 0, running_total = 0;
-  for (const RunningRun& r : running) {
+  std::vector<double> job_ends(std::max({jobs, running.size(), std::size_t{1}}), 0.0);
+  double running_total = 0;
+  for (std::size_t k = 0; k < running.size(); ++k) {
+    const RunningRun& r = running[k];
     double l = from_mean ? std::max(0.0, per_run - r.elapsed_s) : r.to_cap_s;
     if (std::isfinite(r.to_cap_s)) l = std::min(l, r.to_cap_s);   // it cannot outlast its cap
-    running_left += l;
+    if (!std::isfinite(l)) return {NAN, !from_mean};
+    job_ends[k] = l;
     running_total += r.elapsed_s + l;
   }
   // Runs not yet started take the mean, or else what the running ones will take to their caps.
   const double per_left = from_mean ? per_run : (running.empty() ? NAN : running_total / double(running.size()));
-  const double waiting = left > 0 ? double(left) * per_left : 0.0;
-  return {(running_left + waiting) / double(std::max<std::size_t>(jobs, 1)), !from_mean};
+  if (left > 0 && !std::isfinite(per_left)) return {NAN, !from_mean};
+  for (std::size_t n = 0; n < left; ++n) *std::min_element(job_ends.begin(), job_ends.end()) += per_left;
+  return {*std::max_element(job_ends.begin(), job_ends.end()), !from_mean};
 }
 
 /// "40 s", "25 min", "3.2 h"; "unknown" for NaN.
