@@ -420,6 +420,7 @@ pid_t start_pack(const std::vector<std::string>& args) {
     const int null = ::open("/dev/null", O_RDWR);
     ::dup2(null, 1);
     ::dup2(null, 2);
+    ::signal(SIGHUP, SIG_DFL);   // as from a terminal, even where the tests run under nohup
     ::execv(dempack_bin.c_str(), argv.data());
     ::_exit(127);
   }
@@ -441,7 +442,9 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
   const fs::path d = fresh_dir("holds");
   for (int round = 0; round < 2; ++round) {
     INFO("round " << round << std::string(round ? " (--force over the interrupted run)" : " (fresh)"));
-    // Long enough to be looked at: 0.05 s of the small bed, stopped with SIGTERM.
+    // Long enough to be looked at: 0.05 s of the small bed, stopped with SIGTERM, then with
+    // SIGHUP (a closed terminal), either of which writes a checkpoint and stops.
+    const int stop = round ? SIGHUP : SIGTERM;
     std::vector<std::string> args;
     std::istringstream words(small_bed + " --set run.max_time=0.05 --out " + d.string() + (round ? " --force" : ""));
     for (std::string w; words >> w;) args.push_back(w);
@@ -460,9 +463,12 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
     REQUIRE(started);
     CHECK(lock_held(d));
     CHECK(slurp(d / ".dempack.lock") == mine);
-    ::kill(pid, SIGTERM);
+    ::kill(pid, stop);
     int status = 0;
     REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 128 + stop);
+    CHECK(fs::exists(d / "checkpoint.bin"));
     CHECK(!lock_held(d));   // released when the process ended
   }
 }
