@@ -10,7 +10,9 @@
 // `dempack pack --resume DIR` continues from DIR/checkpoint.bin, bitwise identical to a run that was
 // never interrupted. One process at a time per folder: a run holds the folder's lock
 // (folder_lock.hpp) while it lives, and a second one on the same folder is refused.
+#include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -135,6 +137,8 @@ bool written_by_pack(const std::string& name) {
       "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures",
       folder_lock_file};
   if (fixed.count(name)) return true;
+  // A file being written atomically (name.tmp) that a kill left behind.
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return written_by_pack(name.substr(0, name.size() - 4));
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
 }
 
@@ -246,22 +250,41 @@ constexpr const char* structure_header =
     "coordination_number,rdf_first_peak_r_over_d";
 
 /// Keeps the rows of a step-keyed CSV (thermo.csv, structure.csv) up to `step` (a resumed run
-/// writes the later ones again).
+/// writes the later ones again), and only whole rows: a row cut short (a full disk) has fewer
+/// fields than the header. Rewritten atomically: a kill meanwhile leaves the file as it was,
+/// never empty.
 void truncate_rows(const fs::path& file, std::uint64_t step) {
   std::ifstream in(file);
   if (!in) return;
   std::string line, kept;
-  bool header = true;
+  std::ptrdiff_t fields = -1;
   while (std::getline(in, line)) {
-    if (header || line.empty()) {
-      header = false;
+    if (line.empty()) continue;
+    const std::ptrdiff_t commas = std::count(line.begin(), line.end(), ',');
+    if (fields < 0) {   // the header
+      fields = commas;
       kept += line + "\n";
       continue;
     }
-    if (std::stoull(line.substr(0, line.find(','))) <= step) kept += line + "\n";
+    std::uint64_t row_step = 0;
+    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), row_step);
+    if (commas == fields && ec == std::errc{} && *end == ',' && row_step <= step) kept += line + "\n";
   }
   in.close();
-  std::ofstream(file, std::ios::trunc) << kept;
+  io::write_file_atomically(file, kept, "run history");
+}
+
+/// The step of the last whole row of a step-keyed CSV (UINT64_MAX if it has none).
+std::uint64_t last_row_step(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, header, last;
+  std::getline(in, header);
+  const auto fields = std::count(header.begin(), header.end(), ',');
+  while (std::getline(in, line))
+    if (!line.empty() && std::count(line.begin(), line.end(), ',') == fields) last = line;
+  std::uint64_t step = UINT64_MAX;
+  if (!last.empty()) std::from_chars(last.data(), last.data() + last.size(), step);
+  return step;
 }
 
 template <class Model>
@@ -305,8 +328,10 @@ class PackRun {
       // Not the lock this process holds: a new file in its place would be a second, free lock.
       if (written_by_pack(name) && name != folder_lock_file) old.push_back(e.path());
     }
+    // summary.json first: a kill while clearing must not leave a folder that reads as finished.
+    std::stable_partition(old.begin(), old.end(), [](const fs::path& f) { return f.filename() == "summary.json"; });
     for (const auto& f : old) fs::remove_all(f);
-    std::ofstream(dir_ / "scenario.toml") << s_.to_toml();
+    io::write_file_atomically(dir_ / "scenario.toml", s_.to_toml(), "scenario");
     std::ofstream(dir_ / "thermo.csv") << thermo_header << "\n";
     if (s_.output.structure_every_steps) std::ofstream(dir_ / "structure.csv") << structure_header << "\n";
     progress(motion_stats(sim_.particles()));
@@ -349,9 +374,11 @@ class PackRun {
       const MotionStats m = motion_stats(sim_.particles());
       const std::uint64_t now = sim_.step_count();
       StopReason r = StopReason::none;
-      if (rule_.tests_equilibrium() && streak_ >= rule_.consecutive)
-        r = rule_.equilibrium_holds(sim_.time(), equilibrium(sim_, s_.run.gravity, m));
-      if (r == StopReason::none && now > 0 && now % stop_check_interval == 0 && now < max_steps)
+      // The count reached: the uninterrupted run stopped at this very check. Not measured again:
+      // the contact forces after read_state differ from the step's by one step's change, which
+      // could tip a ratio that held by a hair.
+      if (rule_.tests_equilibrium() && streak_ >= rule_.consecutive) r = rule_.equilibrium_reason();
+      if (r == StopReason::none && now > 0 && (now % stop_check_interval == 0 || now >= max_steps))
         r = rule_.check(sim_.time(), m.mean_speed);
       if (r != StopReason::none) {
         final_stats_ = m;
@@ -448,12 +475,25 @@ class PackRun {
     std::ofstream(dir_ / "structure.csv", std::ios::app) << line << "\n";
   }
 
+  static std::string snapshot_name(std::uint64_t step) {
+    char name[64];
+    std::snprintf(name, sizeof name, "particles_%012llu.vtp", static_cast<unsigned long long>(step));
+    return name;
+  }
+
+  /// Whether this step's snapshot is listed and on disk (written atomically: whole if there).
+  bool has_snapshot_now() const {
+    const std::string name = snapshot_name(sim_.step_count());
+    for (const auto& e : pvd_.entries())
+      if (e.file == name) return fs::exists(dir_ / name);
+    return false;
+  }
+
   void snapshot() {
     std::vector<Vec3> net;
     std::vector<std::int32_t> z;
     contact_fields(sim_, net, z);
-    char name[64];
-    std::snprintf(name, sizeof name, "particles_%012llu.vtp", static_cast<unsigned long long>(sim_.step_count()));
+    const std::string name = snapshot_name(sim_.step_count());
     write_vtp(dir_ / name, sim_.particles(), net, z);
     pvd_.add(sim_.time(), name);
   }
@@ -478,9 +518,15 @@ class PackRun {
     // The last row of a finished run; an interrupted one leaves it to the session that resumes.
     if (!interrupted && row_step_ != sim_.step_count()) progress(final_stats_);
     write_checkpoint_now();
-    if (!interrupted && (s_.output.snapshot_every_steps == 0 || sim_.step_count() % s_.output.snapshot_every_steps != 0))
+    // Killed after this checkpoint, a resumed run comes here again, and keeps the final snapshot
+    // and structure row the first pass wrote: written again they would hold the contact forces
+    // of the evaluation after read_state, which differ from the step's by one step's change.
+    // (The analysis below is made again from those; the state and its checksum are the same.)
+    if (!interrupted && (s_.output.snapshot_every_steps == 0 || sim_.step_count() % s_.output.snapshot_every_steps != 0) &&
+        !has_snapshot_now())
       snapshot();
-    if (!interrupted && s_.output.structure_every_steps && sim_.step_count() % s_.output.structure_every_steps != 0)
+    if (!interrupted && s_.output.structure_every_steps && sim_.step_count() % s_.output.structure_every_steps != 0 &&
+        last_row_step(dir_ / "structure.csv") != sim_.step_count())
       structure_row(final_stats_);
     const double wall = std::chrono::duration<double>(Clock::now() - started_).count();
 

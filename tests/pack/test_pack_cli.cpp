@@ -330,14 +330,33 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
   CHECK(structure.rfind("step,time_s,mean_speed_m_s,kinetic_energy_J,kinetic_energy_ratio,unbalanced_force_ratio", 0) == 0);
   CHECK(summary.find("\"unbalanced_force_threshold\": 0.05") != std::string::npos);
 
-  // Interrupted one check before the stop (one of the two checks counted) and resumed.
+  // Interrupted one check before the stop (one of the two checks counted) and resumed; a row cut
+  // short at the end of thermo.csv (a full disk) is dropped, not kept.
   REQUIRE(run(rule + " --out " + b.string() + " --stop-after-steps " + std::to_string(stop_step - 10000)).status == 0);
   CHECK(dempack::read_checkpoint(b / "checkpoint.bin").equilibrium_streak == 1);
+  std::ofstream(b / "thermo.csv", std::ios::app) << "10,0.0001\n";
   REQUIRE(run("--resume " + b.string()).status == 0);
+  CHECK(slurp(b / "thermo.csv").find("\n10,0.0001\n") == std::string::npos);
   const std::string split = slurp(b / "summary.json");
   CHECK(json_string_field(split, "stop_reason") == "unbalanced_force");
   CHECK(json_string_field(split, "state_checksum") == json_string_field(summary, "state_checksum"));
   CHECK(slurp(b / "structure.csv") == structure);
+  // Killed after the final checkpoint, before summary.json: the resumed run stops at the same
+  // step for the same reason, without measuring the ratios again, and lists its last structure row
+  // and snapshot once.
+  const fs::path k = fresh_dir("ufr_killed_in_finish");
+  fs::remove_all(k);
+  fs::copy(a, k, fs::copy_options::recursive);
+  fs::remove(k / "summary.json");
+  fs::remove(k / ".dempack.lock");
+  REQUIRE(run("--resume " + k.string()).status == 0);
+  CHECK(json_string_field(slurp(k / "summary.json"), "stop_reason") == "unbalanced_force");
+  CHECK(dempack::read_checkpoint(k / "checkpoint.bin").step == stop_step);
+  CHECK(slurp(k / "structure.csv") == structure);
+  CHECK(slurp(k / "particles.pvd") == slurp(a / "particles.pvd"));
+  char last_snapshot[64];
+  std::snprintf(last_snapshot, sizeof last_snapshot, "particles_%012llu.vtp", static_cast<unsigned long long>(stop_step));
+  CHECK(slurp(k / last_snapshot) == slurp(a / last_snapshot));
   // Interrupted at the stop step itself: the rule, tested first, stops it there.
   REQUIRE(run(rule + " --out " + c.string() + " --stop-after-steps " + std::to_string(stop_step)).status == 0);
   CHECK(json_string_field(slurp(c / "summary.json"), "stop_reason") == "unbalanced_force");

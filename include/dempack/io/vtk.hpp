@@ -223,8 +223,11 @@ class PvdCollection {
   const std::filesystem::path& path() const noexcept { return path_; }
   const std::vector<Entry>& entries() const noexcept { return entries_; }
 
-  /// Appends a snapshot (file relative to the .pvd's folder) and rewrites the .pvd.
+  /// Appends a snapshot (file relative to the .pvd's folder) and rewrites the .pvd. A snapshot
+  /// written again (the same file: a run resumed after its final checkpoint redoes its last
+  /// files) replaces its entry instead of listing it twice.
   void add(double time, const std::string& file) {
+    std::erase_if(entries_, [&](const Entry& e) { return e.file == file; });
     entries_.push_back({time, file});
     write();
   }

@@ -58,6 +58,12 @@ struct StopRule {
     const bool force_ok = !(unbalanced_force > 0) || e.unbalanced_force_ratio < unbalanced_force;
     const bool energy_ok = !(kinetic_energy_ratio > 0) || e.kinetic_energy_ratio < kinetic_energy_ratio;
     if (!force_ok || !energy_ok) return StopReason::none;
+    return equilibrium_reason();
+  }
+
+  /// What an equilibrium stop is called: the rules that are on (none if neither is).
+  StopReason equilibrium_reason() const {
+    if (!tests_equilibrium()) return StopReason::none;
     if (unbalanced_force > 0 && kinetic_energy_ratio > 0) return StopReason::unbalanced_force_and_kinetic_energy;
     return unbalanced_force > 0 ? StopReason::unbalanced_force : StopReason::kinetic_energy;
   }
