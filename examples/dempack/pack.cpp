@@ -274,6 +274,15 @@ void truncate_rows(const fs::path& file, std::uint64_t step) {
   io::write_file_atomically(file, kept, "run history");
 }
 
+/// Appends one row; a row that cannot be written (a full disk) stops the run with an error naming
+/// the file rather than leaving a gap in its history. The last checkpoint stays as it was.
+void append_row(const fs::path& file, const std::string& row) {
+  std::ofstream out(file, std::ios::app);
+  out << row << "\n";
+  out.flush();
+  if (!out) throw OutputError("cannot append a row to " + file.string());
+}
+
 /// The step of the last whole row of a step-keyed CSV (UINT64_MAX if it has none).
 std::uint64_t last_row_step(const fs::path& file) {
   std::ifstream in(file);
@@ -455,7 +464,7 @@ class PackRun {
     const double sim_rate = seconds > 0 ? static_cast<double>(step - row_step_) * s_.run.dt / seconds : 0;
     r.wall_seconds_left = sim_rate > 0 ? r.sim_time_left / sim_rate : std::nan("");
     std::cerr << progress_line(r) << "\n";
-    std::ofstream(dir_ / "thermo.csv", std::ios::app) << thermo_line(r) << "\n";
+    append_row(dir_ / "thermo.csv", thermo_line(r));
     last_row_wall_ = wall_now;
     row_step_ = step;
   }
@@ -472,7 +481,7 @@ class PackRun {
                   static_cast<unsigned long long>(sim_.step_count()), sim_.time(), m.mean_speed, m.kinetic_energy,
                   e.kinetic_energy_ratio, e.unbalanced_force_ratio, a.porosity.bed.porosity, a.porosity.bulk.porosity,
                   a.coordination.pairs_only.all, analysis::peak_position(a.rdf, 0.5 * d, 1.5 * d) / d);
-    std::ofstream(dir_ / "structure.csv", std::ios::app) << line << "\n";
+    append_row(dir_ / "structure.csv", line);
   }
 
   static std::string snapshot_name(std::uint64_t step) {

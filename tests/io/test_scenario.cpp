@@ -256,6 +256,7 @@ TEST_CASE("validate names the field of every bad value the issue lists") {
   CHECK(validation_of("[run]\ndt = 0.0\n").field == "run.dt");
   CHECK(validation_of("[run]\ndt = nan\n").field == "run.dt");
   CHECK(validation_of("[run]\nmax_time = inf\n").field == "run.max_time");
+  CHECK(validation_of("[run]\nmax_time = 1e9\n").field == "run.max_time");   // 1e17 steps of 1e-8 s
   CHECK(validation_of("[run]\nmin_time = 0.5\n").field == "run.min_time");   // beyond max_time
   CHECK(validation_of("[run]\nstop_mean_speed = 0.0\n").field == "run.stop_mean_speed");
   CHECK(validation_of("[model]\nvdw_cutoff_factor = 0.5\n").field == "model.vdw_cutoff_factor");

@@ -230,6 +230,8 @@ struct Scenario {
             run.stop_mean_speed, "must be > 0");
     require(run.max_time > 0 && std::isfinite(run.max_time), "run.max_time", run.max_time, "must be > 0");
     require(run.max_time >= run.dt, "run.max_time", run.max_time, "must be >= run.dt");
+    // Steps are counted in 64 bits; 1e15 steps is decades of any machine's time.
+    require(run.max_time / run.dt <= 1e15, "run.max_time", run.max_time, "must be at most 1e15 time steps (run.dt)");
     require(run.min_time >= 0 && run.min_time <= run.max_time, "run.min_time", run.min_time,
             "must be in [0, run.max_time]");
     require(run.skin_fraction > 0 && run.skin_fraction <= 10, "run.skin_fraction", run.skin_fraction,
