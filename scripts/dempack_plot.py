@@ -718,7 +718,7 @@ def plot_force_paper(s: Study, radius: str, dist: str, stem: str, written: list[
         # Labelled and coloured by the replicate's own number, so that a replicate missing from
         # one panel shifts no other's name or colour.
         for rep, x, y in force_replicates(s, dict(radius=radius, distribution=dist, model=m, cohesion=c)):
-            k = int(rep) - 1 if rep.isdigit() else 0
+            k = int(rep) - 1 if rep.isdecimal() and rep.isascii() else 0
             ax.plot(x, np.where(y > 0, y, np.nan), color=f"C{k % 10}", marker="o", ms=2, lw=0.9, alpha=0.85,
                     label=f"replicate {rep}")
             all_y.append(y)

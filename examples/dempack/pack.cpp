@@ -19,9 +19,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <set>
 #include <sstream>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -249,29 +252,53 @@ constexpr const char* structure_header =
     "step,time_s,mean_speed_m_s,kinetic_energy_J,kinetic_energy_ratio,unbalanced_force_ratio,porosity,porosity_bulk,"
     "coordination_number,rdf_first_peak_r_over_d";
 
-/// Keeps the rows of a step-keyed CSV (thermo.csv, structure.csv) up to `step` (a resumed run
-/// writes the later ones again), and only whole rows: a row cut short (a full disk) has fewer
-/// fields than the header. Rewritten atomically: a kill meanwhile leaves the file as it was,
-/// never empty.
-void truncate_rows(const fs::path& file, std::uint64_t step) {
-  std::ifstream in(file);
-  if (!in) return;
-  std::string line, kept;
+/// The header and the whole rows of a step-keyed CSV (thermo.csv, structure.csv), each with its
+/// step. A row is whole when it ends in a newline and has the header's number of fields: one cut
+/// short (a full disk, a kill in mid-write) is not.
+struct StepRows {
+  std::string header;
+  std::vector<std::pair<std::uint64_t, std::string>> rows;
+};
+
+StepRows read_step_rows(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  StepRows out;
   std::ptrdiff_t fields = -1;
-  while (std::getline(in, line)) {
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t eol = text.find('\n', at);
+    if (eol == std::string::npos) break;   // no newline: cut short
+    const std::string line = text.substr(at, eol - at);
+    at = eol + 1;
     if (line.empty()) continue;
     const std::ptrdiff_t commas = std::count(line.begin(), line.end(), ',');
-    if (fields < 0) {   // the header
+    if (fields < 0) {
       fields = commas;
-      kept += line + "\n";
+      out.header = line;
       continue;
     }
-    std::uint64_t row_step = 0;
-    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), row_step);
-    if (commas == fields && ec == std::errc{} && *end == ',' && row_step <= step) kept += line + "\n";
+    std::uint64_t step = 0;
+    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), step);
+    if (commas == fields && ec == std::errc{} && *end == ',') out.rows.emplace_back(step, line);
   }
-  in.close();
+  return out;
+}
+
+/// Keeps the whole rows of a step-keyed CSV up to `step` (a resumed run writes the later ones
+/// again). Rewritten atomically: a kill meanwhile leaves the file as it was, never empty.
+void truncate_rows(const fs::path& file, std::uint64_t step) {
+  if (!fs::exists(file)) return;
+  const StepRows r = read_step_rows(file);
+  std::string kept = r.header.empty() ? "" : r.header + "\n";
+  for (const auto& [row_step, line] : r.rows)
+    if (row_step <= step) kept += line + "\n";
   io::write_file_atomically(file, kept, "run history");
+}
+
+/// The step of the last whole row of a step-keyed CSV (UINT64_MAX if it has none).
+std::uint64_t last_row_step(const fs::path& file) {
+  const StepRows r = read_step_rows(file);
+  return r.rows.empty() ? UINT64_MAX : r.rows.back().first;
 }
 
 /// Appends one row; a row that cannot be written (a full disk) stops the run with an error naming
@@ -281,19 +308,6 @@ void append_row(const fs::path& file, const std::string& row) {
   out << row << "\n";
   out.flush();
   if (!out) throw OutputError("cannot append a row to " + file.string());
-}
-
-/// The step of the last whole row of a step-keyed CSV (UINT64_MAX if it has none).
-std::uint64_t last_row_step(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line, header, last;
-  std::getline(in, header);
-  const auto fields = std::count(header.begin(), header.end(), ',');
-  while (std::getline(in, line))
-    if (!line.empty() && std::count(line.begin(), line.end(), ',') == fields) last = line;
-  std::uint64_t step = UINT64_MAX;
-  if (!last.empty()) std::from_chars(last.data(), last.data() + last.size(), step);
-  return step;
 }
 
 template <class Model>

@@ -161,10 +161,6 @@ Study build_study(const Args& a) {
       if (!axis.key.empty() && axis.key == key)
         throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
                                          axis.name + "=<label> to choose its values");
-    if (const std::string by = study.axis_setting(key); !by.empty())
-      throw InputError("--set", s, "sets a key that the study's condition " + by +
-                                       " sets itself, after --set: it would be undone there; change it in a study file's "
-                                       "axis instead (dempack study --print shows the grid)");
     study.set.push_back(s);
   }
   if (a.has("--replicates")) {
@@ -173,6 +169,19 @@ Study build_study(const Args& a) {
     study.replicates = static_cast<std::uint64_t>(k);
   }
   return study;
+}
+
+/// Refuses a --set of a key that an axis value of a selected run sets itself: the axes are applied
+/// after --set, so the override would be silently undone in that run.
+void refuse_undone_sets(const Args& a, const Study& study, const std::vector<const StudyRun*>& chosen) {
+  for (const std::string& s : a.all("--set")) {
+    const std::string key = s.substr(0, s.find('='));
+    for (const StudyRun* r : chosen)
+      if (const std::string by = study.axis_setting(key, r->value); !by.empty())
+        throw InputError("--set", s, "sets a key that the study's condition " + by + " sets itself in run " + r->folder +
+                                         ", after --set: it would be undone there; leave that condition out (--only), "
+                                         "or change it in a study file's axis");
+  }
 }
 
 /// Refuses, before any run, what `dempack pack` would refuse: the time step of each scenario
@@ -201,8 +210,9 @@ void claim_folder(const Study& study, const fs::path& dir) {
   fs::create_directories(dir / "scenarios");
   fs::create_directories(dir / "logs");
   if (claimed) return;
-  // Atomically: a study killed while writing it, or a second shard reading it, never sees half.
-  io::write_file_atomically(file, text, "study");
+  // Atomically: a study killed while writing it, or a second shard reading it, never sees half;
+  // through a temporary of this process's own, as shards started together both write it.
+  io::write_file_atomically(file, text, "study", "." + std::to_string(::getpid()) + ".tmp");
 }
 
 enum class RunState { finished, resumable, fresh };
@@ -308,20 +318,20 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads) {
 }
 
 /// Wall seconds a running run would need to reach its time cap at its present pace, from the last
-/// row of its thermo.csv (NaN before the first). Not the row's own wall_time_left_s, which is
-/// sooner where the mean speed is extrapolated to the paper's threshold: the study's "at most"
-/// needs a bound.
-double seconds_to_cap(const fs::path& folder, const Scenario& s) {
+/// row of its thermo.csv, and a whole run to its cap at that pace (NaN, NaN before the first row).
+/// Not the row's own wall_time_left_s, which is sooner where the mean speed is extrapolated to
+/// the paper's threshold: the study's "at most" needs a bound.
+std::pair<double, double> seconds_to_cap(const fs::path& folder, const Scenario& s) {
   std::ifstream in(folder / "thermo.csv");
   std::string line, last;
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   const auto cells = study::detail::split_csv_line(last);
-  if (cells.size() < 10) return NAN;
+  if (cells.size() < 10) return {NAN, NAN};
   const double time = study::detail::cell_number(cells[1]), rate = study::detail::cell_number(cells[7]);
-  if (!(rate > 0)) return NAN;
-  const double steps = std::max(0.0, s.run.max_time - time) / s.run.dt;
-  return steps * static_cast<double>(s.particles.count) / rate;
+  if (!(rate > 0)) return {NAN, NAN};
+  const double seconds_per_sim_second = static_cast<double>(s.particles.count) / (s.run.dt * rate);
+  return {std::max(0.0, s.run.max_time - time) * seconds_per_sim_second, s.run.max_time * seconds_per_sim_second};
 }
 
 class Runner {
@@ -419,27 +429,38 @@ class Runner {
         continue;
       }
       any = true;
-      const double seconds = std::chrono::duration<double>(Clock::now() - it->started).count();
+      // Reaped: out of running_ at once, so that nothing below (which may throw) leaves a pid
+      // that is no longer ours to be signalled by stop_children().
+      const Child c = *it;
+      it = running_.erase(it);
+      const double seconds = std::chrono::duration<double>(Clock::now() - c.started).count();
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      const fs::path folder = dir_ / "scenarios" / it->run->folder;
+      const fs::path folder = dir_ / "scenarios" / c.run->folder;
       const bool in_use = WIFEXITED(status) && WEXITSTATUS(status) == folder_in_use_status;
-      if (ok && state_of(folder) == RunState::finished) {
+      std::string unreadable;
+      bool finished = false;
+      try {
+        finished = ok && state_of(folder) == RunState::finished;
+      } catch (const std::exception& e) {   // a summary that cannot be read: that run failed
+        unreadable = e.what();
+      }
+      if (finished) {
         ++done_;
         finished_seconds_ += seconds;
       } else if (in_use) {   // another process took the folder between our look and the run's lock
-        note_busy(*it->run);
-      } else if (!interrupted()) {
+        note_busy(*c.run);
+      } else if (!interrupted() || !unreadable.empty()) {
         ++failed_;
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        const fs::path log = dir_ / "logs" / (it->run->folder + ".log");
-        std::cerr << (tty_ ? "\n" : "") << "dempack study: " << it->run->folder << " failed (exit status " << code
+        const fs::path log = dir_ / "logs" / (c.run->folder + ".log");
+        std::cerr << (tty_ ? "\n" : "") << "dempack study: " << c.run->folder << " failed (exit status " << code
                   << "); "
-                  << (code == 126   ? "its log " + log.string() + " could not be opened"
-                      : code == 127 ? "the program " + (program_dir() / "dempack").string() + " could not be started"
-                                    : "see " + log.string())
+                  << (!unreadable.empty() ? "its summary cannot be read: " + unreadable
+                      : code == 126       ? "its log " + log.string() + " could not be opened"
+                      : code == 127       ? "the program " + (program_dir() / "dempack").string() + " could not be started"
+                                          : "see " + log.string())
                   << "\n";
       }
-      it = running_.erase(it);
     }
     return any;
   }
@@ -448,9 +469,10 @@ class Runner {
   /// left, and the time left (study/time_left.hpp).
   void progress(std::size_t left) const {
     std::vector<study::RunningRun> running;
-    for (const Child& c : running_)
-      running.push_back({std::chrono::duration<double>(Clock::now() - c.started).count(),
-                         seconds_to_cap(dir_ / "scenarios" / c.run->folder, c.run->scenario)});
+    for (const Child& c : running_) {
+      const auto [to_cap, whole] = seconds_to_cap(dir_ / "scenarios" / c.run->folder, c.run->scenario);
+      running.push_back({std::chrono::duration<double>(Clock::now() - c.started).count(), to_cap, whole});
+    }
     const study::TimeLeft t = study::estimate_time_left(done_ + earlier_runs_, finished_seconds_ + earlier_seconds_,
                                                         running, left, jobs_);
     // On a terminal the line is rewritten in place; in a log each update is a line of its own.
@@ -547,6 +569,7 @@ int run_study(const std::vector<std::string>& argv) {
   const Selection sel = parse_selection(a);
   const std::vector<StudyRun> runs = study.runs();
   const std::vector<const StudyRun*> chosen = select(study, runs, sel);
+  refuse_undone_sets(a, study, chosen);
   const fs::path dir = a.text("--out", "runs/study-" + study.name);
   if (a.has("--print")) {
     std::cout << "# study '" << study.name << "': " << chosen.size() << " of " << runs.size() << " runs, folder "

@@ -487,7 +487,7 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
     REQUIRE(::waitpid(pid, &status, 0) == pid);
     CHECK(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 128 + stop);
-    CHECK(fs::exists(d / "checkpoint.bin"));
+    CHECK(dempack::read_checkpoint(d / "checkpoint.bin").step > 0);   // the signal's, not step 0's
     CHECK(!lock_held(d));   // released when the process ended
   }
 }

@@ -154,6 +154,7 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--set", "particles.mean_radius=1e-4"}, "--only radius");   // an axis key: each run sets it
   // Keys a condition sets, in its `set` or its `when`: the override would be undone there.
   check({"--set", "model.cohesion=vdw"}, "condition cohesion=");
+  check({"--only", "cohesion=none", "--set", "model.cohesion=vdw"}, "condition cohesion=none");
   check({"--reading", "surface-energy", "--set", "material.surface_energy=0.5"}, "material.surface_energy=0.5");
   check({"--quick", "--reduced"}, "--quick");
   check({"no_such_study.toml"}, "no_such_study.toml");

@@ -129,8 +129,10 @@ TEST_CASE("a cell leaves out the net force of older analyses where van der Waals
   CHECK(cells[0].estimate[porosity].count == 2);
   CHECK(cells[0].estimate[net].count == 1);
   CHECK(cells[0].estimate[net].mean == doctest::Approx(0.51));
+  CHECK(cells[0].left_out[net] == 1);
   const auto& other = cells[plain / 2];
   CHECK(other.estimate[net].count == 2);
+  CHECK(other.left_out[net] == 0);
 }
 
 TEST_CASE("the report counts how the runs stopped and names those at the time cap") {
@@ -170,7 +172,7 @@ TEST_CASE("time left: from the mean of the finished runs, shared among the jobs"
   CHECK(t.seconds == doctest::Approx(120.0));
   // Fewer runs than jobs: as long as the longest, not the sum shared among the jobs.
   CHECK(estimate_time_left(4, 400.0, {RunningRun{10.0, 1e4}}, 0, 4).seconds == doctest::Approx(90.0));
-  CHECK(estimate_time_left(0, 0.0, {RunningRun{100.0, 3600.0}}, 0, 4).seconds == doctest::Approx(3600.0));
+  CHECK(estimate_time_left(0, 0.0, {RunningRun{100.0, 3600.0, 3700.0}}, 0, 4).seconds == doctest::Approx(3600.0));
   // Nothing left: zero, not unknown.
   CHECK(estimate_time_left(4, 400.0, {}, 0, 1).seconds == 0.0);
   CHECK(dempack::study::time_left_text(estimate_time_left(4, 400.0, {}, 54, 1)) == "about 1.5 h left");
@@ -179,14 +181,17 @@ TEST_CASE("time left: from the mean of the finished runs, shared among the jobs"
 TEST_CASE("time left: before any run finishes, an upper bound from the runs' time to their caps") {
   using dempack::study::estimate_time_left;
   using dempack::study::RunningRun;
-  // Two runs 100 s in, 900 and 1100 s from their caps: runs take 1100 s at most on average, so
-  // the 2 waiting ones as long, one after each running run; 2 jobs: max(900, 1100) + 1100.
-  const auto t = estimate_time_left(0, 0.0, {RunningRun{100.0, 900.0}, RunningRun{100.0, 1100.0}}, 2, 2);
+  // Two runs, 900 and 1100 s from their caps, whole runs at their paces 1000 and 1200 s: a run
+  // not started takes 1100 s at most, one after each running run; 2 jobs: max(900, 1100) + 1100.
+  const auto t = estimate_time_left(0, 0.0, {RunningRun{100.0, 900.0, 1000.0}, RunningRun{100.0, 1100.0, 1200.0}}, 2, 2);
   CHECK(t.upper_bound);
   CHECK(t.seconds == doctest::Approx(2200.0));
   CHECK(dempack::study::time_left_text(t) == "at most 37 min left (to the time cap)");
+  // A run resumed near its end (10 s in, 100 s to go) does not make the fresh runs short: each
+  // takes a whole run, 1000 s.
+  CHECK(estimate_time_left(0, 0.0, {RunningRun{10.0, 100.0, 1000.0}}, 5, 1).seconds == doctest::Approx(5100.0));
   // A run that has not reported yet, or no run at all: unknown, and said so.
-  const auto unknown = estimate_time_left(0, 0.0, {RunningRun{5.0, NAN}}, 5, 1);
+  const auto unknown = estimate_time_left(0, 0.0, {RunningRun{5.0, NAN, NAN}}, 5, 1);
   CHECK(std::isnan(unknown.seconds));
   CHECK(dempack::study::time_left_text(unknown) == "time left unknown until a run reports");
   CHECK(std::isnan(estimate_time_left(0, 0.0, {}, 5, 1).seconds));
@@ -219,7 +224,7 @@ TEST_CASE("a table says which of its cells the study does not run, and which hav
   const std::string tables((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK(tables.find("not run (not in this study's grid)") != std::string::npos);   // Hooke + JKR
   CHECK(tables.find("n/a (not measured in its runs)") != std::string::npos);       // the NaN net force
-  CHECK(tables.find("no finished run") != std::string::npos);                      // the other radii
+  CHECK(tables.find("no finished run") != std::string::npos);                      // the row's other cells
   std::filesystem::remove_all(dir);
 }
 
@@ -351,6 +356,15 @@ TEST_CASE("axis_setting names the condition that sets a key, in its set or its w
   Study jkr = Study::paper_grid();
   jkr.set_cohesion_reading("surface-energy");
   CHECK_FALSE(jkr.axis_setting("material.surface_energy").empty());
+  // At a grid point, only what applies there: the JKR condition's surface energy is set at its
+  // own points, not at the no-cohesion ones.
+  bool at_jkr = false, at_none = false;
+  for (const auto& r : jkr.runs()) {
+    const bool set_here = !jkr.axis_setting("material.surface_energy", r.value).empty();
+    (r.scenario.model.cohesion == "jkr" ? at_jkr : at_none) |= set_here;
+  }
+  CHECK(at_jkr);
+  CHECK_FALSE(at_none);
 }
 
 TEST_CASE("a skip naming no axis or value is refused, naming the condition") {

@@ -13,8 +13,11 @@
 namespace dempack::io {
 
 /// Writes `bytes` to `path` atomically. `what` names the file in errors ("checkpoint", "summary").
-inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes, std::string_view what) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
+/// `tmp_suffix` names the temporary: a file that two processes may write at once (each the same
+/// bytes) needs one of its own per process.
+inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes, std::string_view what,
+                                  std::string_view tmp_suffix = ".tmp") {
+  const std::filesystem::path tmp = path.string() + std::string(tmp_suffix);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write " + std::string(what) + " " + tmp.string());
   const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 &&

@@ -130,6 +130,9 @@ struct Study {
   /// ("section.name"), or "" if none does. The axes are applied after the study's own overrides,
   /// so an override of such a key on the whole study would be undone wherever that value runs.
   std::string axis_setting(std::string_view key) const;
+  /// The same at one grid point (per axis, the index of its value): only its values' `set`, and
+  /// the `when` overrides that apply there.
+  std::string axis_setting(std::string_view key, const std::vector<std::size_t>& value) const;
 
   /// The readings of Table 1's cohesion numbers that the embedded grid's cohesion axis can hold:
   /// "liggghts" (the default: the paper's Eq. 7-10 as LIGGGHTS takes them, Hertz sJKR + vdW,
@@ -544,6 +547,27 @@ inline std::string Study::axis_setting(std::string_view key) const {
       for (const auto& w : v.when) any = any || writes(w.second);
       if (any) return axis.name + "=" + v.label;
     }
+  return "";
+}
+
+inline std::string Study::axis_setting(std::string_view key, const std::vector<std::size_t>& value) const {
+  const auto writes = [&](const std::vector<std::string>& overrides) {
+    for (const std::string& o : overrides)
+      if (std::string_view(o).substr(0, o.find('=')) == key) return true;
+    return false;
+  };
+  const auto holds = [&](const std::string& cond) {   // "axis=label" at this point
+    const auto eq = cond.find('=');
+    for (std::size_t b = 0; b < axes.size(); ++b)
+      if (axes[b].name == cond.substr(0, eq)) return axes[b].values[value[b]].label == cond.substr(eq + 1);
+    return false;
+  };
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const StudyValue& v = axes[a].values[value[a]];
+    bool any = writes(v.set);
+    for (const auto& [cond, overrides] : v.when) any = any || (holds(cond) && writes(overrides));
+    if (any) return axes[a].name + "=" + v.label;
+  }
   return "";
 }
 

@@ -219,6 +219,7 @@ struct Cell {
   std::vector<const RunRecord*> replicates;      ///< the finished ones
   std::vector<Estimate> estimate;                ///< parallel to quantities()
   std::vector<double> paper;                     ///< parallel to quantities(); NaN: none
+  std::vector<std::size_t> left_out;             ///< parallel to quantities(): values of an older meaning
 };
 
 /// The paper's four axes, when the study has them all (the paper's tables and figures need them).
@@ -270,7 +271,7 @@ inline std::vector<Cell> make_cells(const Study& s, const std::vector<StudyRun>&
   const PaperAxes pa(s);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (cells.empty() || cells.back().value != runs[k].value) {
-      cells.push_back({runs[k].value, {}, {}, {}});
+      cells.push_back({runs[k].value, {}, {}, {}, {}});
       cell_runs.emplace_back();
     }
     if (records[k]) {
@@ -281,9 +282,13 @@ inline std::vector<Cell> make_cells(const Study& s, const std::vector<StudyRun>&
   for (std::size_t c = 0; c < cells.size(); ++c)
     for (std::size_t q = 0; q < quantities().size(); ++q) {
       std::vector<double> v;
-      for (std::size_t m = 0; m < cells[c].replicates.size(); ++m)
-        if (!older_meaning(*cell_runs[c][m], *cells[c].replicates[m], q)) v.push_back(cells[c].replicates[m]->values[q]);
+      std::size_t left_out = 0;
+      for (std::size_t m = 0; m < cells[c].replicates.size(); ++m) {
+        if (older_meaning(*cell_runs[c][m], *cells[c].replicates[m], q)) ++left_out;
+        else v.push_back(cells[c].replicates[m]->values[q]);
+      }
       cells[c].estimate.push_back(estimate(v));
+      cells[c].left_out.push_back(left_out);
       cells[c].paper.push_back(paper_value_of(s, pa, cells[c].value, quantities()[q].name));
     }
   return cells;
@@ -569,8 +574,9 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
           // Why a cell is empty: the study does not run that grid point (a skip, such as full JKR's
           // Hooke cells), its runs measured no value, or none has finished yet.
           const std::string_view empty = s.skipped(point(r, d, group.second)) ? "not run (not in this study's grid)"
-                                         : c ? "n/a (not measured in its runs)"
-                                             : "no finished run";
+                                         : c && c->left_out[qi] > 0 ? "left out (older analysis)"
+                                         : c                        ? "n/a (not measured in its runs)"
+                                                                    : "no finished run";
           line.append(" ").append(md_cell(e, paper, 3, s.replicates, empty)).append(" |");
           csv_row.insert(csv_row.end(), {num(e.mean), num(e.half_width), num(paper), num(diff_over_ci(e, paper))});
         }

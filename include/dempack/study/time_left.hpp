@@ -15,11 +15,14 @@
 
 namespace dempack::study {
 
-/// A run in progress: seconds since it started, and the wall seconds it would take to reach its
-/// time cap at its present pace (NaN while it has reported none).
+/// A run in progress: seconds since it started (this session), and at its present pace the wall
+/// seconds to its time cap and those of a whole run, step 0 to the cap (NaN while it has reported
+/// none). The whole run, not elapsed + to cap, bounds a run not yet started: a resumed run has
+/// been going for only part of its length.
 struct RunningRun {
   double elapsed_s = 0;
   double to_cap_s = NAN;
+  double whole_to_cap_s = NAN;
 };
 
 struct TimeLeft {
@@ -36,17 +39,17 @@ inline TimeLeft estimate_time_left(std::size_t finished_runs, double finished_se
   const bool from_mean = finished_runs > 0;
   const double per_run = from_mean ? finished_seconds / double(finished_runs) : NAN;
   std::vector<double> job_ends(std::max({jobs, running.size(), std::size_t{1}}), 0.0);
-  double running_total = 0;
+  double whole_total = 0;
   for (std::size_t k = 0; k < running.size(); ++k) {
     const RunningRun& r = running[k];
     double l = from_mean ? std::max(0.0, per_run - r.elapsed_s) : r.to_cap_s;
     if (std::isfinite(r.to_cap_s)) l = std::min(l, r.to_cap_s);   // it cannot outlast its cap
     if (!std::isfinite(l)) return {NAN, !from_mean};
     job_ends[k] = l;
-    running_total += r.elapsed_s + l;
+    whole_total += r.whole_to_cap_s;
   }
-  // Runs not yet started take the mean, or else what the running ones will take to their caps.
-  const double per_left = from_mean ? per_run : (running.empty() ? NAN : running_total / double(running.size()));
+  // Runs not yet started take the mean, or else a whole run to the cap at the running ones' pace.
+  const double per_left = from_mean ? per_run : (running.empty() ? NAN : whole_total / double(running.size()));
   if (left > 0 && !std::isfinite(per_left)) return {NAN, !from_mean};
   for (std::size_t n = 0; n < left; ++n) *std::min_element(job_ends.begin(), job_ends.end()) += per_left;
   return {*std::max_element(job_ends.begin(), job_ends.end()), !from_mean};
