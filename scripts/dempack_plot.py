@@ -728,8 +728,14 @@ def plot_force_paper(s: Study, radius: str, dist: str, stem: str, written: list[
             ax.set_xlabel("normal contact force f / <f> (particle-particle)")
         if j == 0:
             ax.set_ylabel("probability density per unit f/<f> (-)")
-        if i == 0 and j == 0 and ax.lines:
-            ax.legend(fontsize=7)
+    # One legend, in the first panel, for every replicate drawn in any panel.
+    handles = {}
+    for ax in axs.flat:
+        for line in ax.lines:
+            handles.setdefault(line.get_label(), line)
+    if handles:
+        names = sorted(handles, key=lambda n: (len(n), n))
+        axs.flat[0].legend([handles[n] for n in names], names, fontsize=7)
     if all_y and log_scale_useful(np.concatenate(all_y)):
         for ax in axs.flat:
             ax.set_yscale("log")
