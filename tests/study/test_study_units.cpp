@@ -350,12 +350,13 @@ set = []
 
 TEST_CASE("axis_setting names the condition that sets a key, in its set or its when") {
   const Study s = Study::paper_grid();
-  CHECK(s.axis_setting("model.normal").find("model=") == 0);
-  CHECK(s.axis_setting("model.cohesion").find("cohesion=") == 0);   // "none" sets it; "cohesion" in its when
-  CHECK(s.axis_setting("run.dt").empty());
+  for (const auto& r : s.runs()) {
+    CHECK(s.axis_setting("model.normal", r.value).find("model=") == 0);
+    CHECK(s.axis_setting("model.cohesion", r.value).find("cohesion=") == 0);   // "none" in its set, "cohesion" in its when
+    CHECK(s.axis_setting("run.dt", r.value).empty());
+  }
   Study jkr = Study::paper_grid();
   jkr.set_cohesion_reading("surface-energy");
-  CHECK_FALSE(jkr.axis_setting("material.surface_energy").empty());
   // At a grid point, only what applies there: the JKR condition's surface energy is set at its
   // own points, not at the no-cohesion ones.
   bool at_jkr = false, at_none = false;

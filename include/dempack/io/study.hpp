@@ -126,12 +126,10 @@ struct Study {
   std::vector<StudyRun> runs() const;
   /// The folder name of a grid point and replicate.
   std::string folder_name(const std::vector<std::size_t>& value, std::uint64_t replicate) const;
-  /// "axis=label" of the first axis value whose `set` or `when` overrides scenario key `key`
-  /// ("section.name"), or "" if none does. The axes are applied after the study's own overrides,
-  /// so an override of such a key on the whole study would be undone wherever that value runs.
-  std::string axis_setting(std::string_view key) const;
-  /// The same at one grid point (per axis, the index of its value): only its values' `set`, and
-  /// the `when` overrides that apply there.
+  /// "axis=label" of the first axis value at grid point `value` (per axis, the index of its value)
+  /// whose `set`, or a `when` that applies there, overrides scenario key `key` ("section.name"); ""
+  /// if none does. The axes are applied after the study's own overrides, so an override of such a
+  /// key on the whole study would be undone at that point.
   std::string axis_setting(std::string_view key, const std::vector<std::size_t>& value) const;
 
   /// The readings of Table 1's cohesion numbers that the embedded grid's cohesion axis can hold:
@@ -147,6 +145,8 @@ struct Study {
 
  private:
   void validate_axes() const;
+  /// Whether a `when` condition "axis=label" holds at grid point `value`.
+  bool when_holds(std::string_view condition, const std::vector<std::size_t>& value) const;
 };
 
 namespace detail {
@@ -535,19 +535,11 @@ inline void Study::validate_axes() const {
     }
 }
 
-inline std::string Study::axis_setting(std::string_view key) const {
-  const auto writes = [&](const std::vector<std::string>& overrides) {
-    for (const std::string& o : overrides)
-      if (std::string_view(o).substr(0, o.find('=')) == key) return true;
-    return false;
-  };
-  for (const StudyAxis& axis : axes)
-    for (const StudyValue& v : axis.values) {
-      bool any = writes(v.set);
-      for (const auto& w : v.when) any = any || writes(w.second);
-      if (any) return axis.name + "=" + v.label;
-    }
-  return "";
+inline bool Study::when_holds(std::string_view condition, const std::vector<std::size_t>& value) const {
+  const auto eq = condition.find('=');
+  for (std::size_t b = 0; b < axes.size(); ++b)
+    if (axes[b].name == condition.substr(0, eq)) return axes[b].values[value[b]].label == condition.substr(eq + 1);
+  return false;
 }
 
 inline std::string Study::axis_setting(std::string_view key, const std::vector<std::size_t>& value) const {
@@ -556,16 +548,10 @@ inline std::string Study::axis_setting(std::string_view key, const std::vector<s
       if (std::string_view(o).substr(0, o.find('=')) == key) return true;
     return false;
   };
-  const auto holds = [&](const std::string& cond) {   // "axis=label" at this point
-    const auto eq = cond.find('=');
-    for (std::size_t b = 0; b < axes.size(); ++b)
-      if (axes[b].name == cond.substr(0, eq)) return axes[b].values[value[b]].label == cond.substr(eq + 1);
-    return false;
-  };
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const StudyValue& v = axes[a].values[value[a]];
     bool any = writes(v.set);
-    for (const auto& [cond, overrides] : v.when) any = any || (holds(cond) && writes(overrides));
+    for (const auto& [cond, overrides] : v.when) any = any || (when_holds(cond, value) && writes(overrides));
     if (any) return axes[a].name + "=" + v.label;
   }
   return "";
@@ -598,12 +584,9 @@ inline std::vector<StudyRun> Study::runs() const {
         for (std::size_t a = 0; a < axes.size(); ++a)
           for (const auto& o : axes[a].values[idx[a]].set) r.scenario.apply_override(o);
         for (std::size_t a = 0; a < axes.size(); ++a)
-          for (const auto& [cond, overrides] : axes[a].values[idx[a]].when) {
-            const auto eq = cond.find('=');
-            for (std::size_t b = 0; b < axes.size(); ++b)
-              if (axes[b].name == cond.substr(0, eq) && axes[b].values[idx[b]].label == cond.substr(eq + 1))
-                for (const auto& o : overrides) r.scenario.apply_override(o);
-          }
+          for (const auto& [cond, overrides] : axes[a].values[idx[a]].when)
+            if (when_holds(cond, idx))
+              for (const auto& o : overrides) r.scenario.apply_override(o);
         r.scenario.particles.seed += rep - 1;
         r.scenario.name = r.folder;
         r.scenario.output.out_dir.clear();
