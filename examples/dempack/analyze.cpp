@@ -158,7 +158,7 @@ int run_analyze(const std::vector<std::string>& argv) {
     os << "\n";
   }
   print_summary(std::cerr, src, result);
-  if (!a.has("--no-plots")) make_figures("run", out_dir);
+  if (a.has("--no-plots") || !make_figures("run", out_dir)) warn_if_figures_older("run", out_dir);
   std::cout << summary_path.string() << "\n";
   return 0;
 }

@@ -41,24 +41,48 @@ inline std::string python_with_matplotlib() {
   return {};
 }
 
+/// The plotting script: $DEMPACK_PLOT_SCRIPT, else dempack_plot.py beside the program.
+inline std::filesystem::path plot_script() {
+  if (const char* env = std::getenv("DEMPACK_PLOT_SCRIPT")) return env;
+  return program_dir() / "dempack_plot.py";
+}
+
 /// Runs `python3 dempack_plot.py <kind> <dir>` (kind: run | study); the script prints what it wrote.
-inline void make_figures(const std::string& kind, const std::filesystem::path& dir) {
-  std::filesystem::path script = program_dir() / "dempack_plot.py";
-  if (const char* env = std::getenv("DEMPACK_PLOT_SCRIPT")) script = env;
+/// Returns whether the figures were drawn.
+inline bool make_figures(const std::string& kind, const std::filesystem::path& dir) {
+  const std::filesystem::path script = plot_script();
   if (!std::filesystem::exists(script)) {
     std::cerr << "dempack: figures skipped: no " << script.string() << " (scripts/dempack_plot.py in the source tree)\n";
-    return;
+    return false;
   }
   const std::string python = python_with_matplotlib();
   if (python.empty()) {
     std::cerr << "dempack: figures skipped: Python's matplotlib is not installed (Debian: apt-get install "
                  "python3-matplotlib); then run: /usr/bin/python3 " << script.string() << " " << kind << " "
               << dir.string() << "\n";
-    return;
+    return false;
   }
   const std::string cmd = quoted(python) + " " + quoted(script.string()) + " " + kind + " " + quoted(dir.string()) + " 1>&2";
-  if (std::system(cmd.c_str()) != 0)
+  if (std::system(cmd.c_str()) != 0) {
     std::cerr << "dempack: warning: the figures of " << dir.string() << " could not be drawn; the numbers are written\n";
+    return false;
+  }
+  return true;
+}
+
+/// Where numbers were written and the figures not drawn again, a figure left in dir/figures by an
+/// earlier report shows older numbers than the tables beside it: say so, and how to redraw them.
+/// Nothing is deleted (the figures may be all a user has of an earlier state).
+inline void warn_if_figures_older(const std::string& kind, const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::size_t figures = 0;
+  for (const auto& e : fs::directory_iterator(dir / "figures", ec))
+    figures += e.path().extension() == ".png" || e.path().extension() == ".svg";
+  if (figures == 0) return;
+  std::cerr << "dempack: warning: " << (dir / "figures").string() << "/ holds " << figures
+            << " figure files drawn for an earlier report, not for these numbers; redraw them with: /usr/bin/python3 "
+            << plot_script().string() << " " << kind << " " << dir.string() << "\n";
 }
 
 }  // namespace dempack::cli

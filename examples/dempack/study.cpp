@@ -527,7 +527,8 @@ void report(const Study& study, const std::vector<StudyRun>& runs, const std::ve
   std::cerr << "dempack study: report of " << finished << " of " << runs.size() << " runs in " << out.string() << "/\n";
   if (!older.empty())
     std::cerr << "dempack study: warning: " << older << "\n";
-  if (plots && finished > 0) make_figures("study", out);
+  const bool drawn = plots && finished > 0 && make_figures("study", out);
+  if (!drawn) warn_if_figures_older("study", out);
   std::cout << (out / "tables.md").string() << "\n";
 }
 

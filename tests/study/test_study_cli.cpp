@@ -235,6 +235,17 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   const auto again = run_dempack("study", args);
   REQUIRE(again.status == 0);
   CHECK(again.err.find("12 already finished, 0 to run") != std::string::npos);
+
+  // A report written without drawing keeps the figures of the last one, and says that they are
+  // older than its numbers (where there are figures at all).
+  std::vector<std::string> report_args = args;
+  report_args.insert(report_args.end(), {"--report", "--no-plots"});
+  const auto report = run_dempack("study", report_args);
+  CAPTURE(report.err);
+  REQUIRE(report.status == 0);
+  const bool warned = report.err.find("figure files drawn for an earlier report") != std::string::npos;
+  CHECK(warned == matplotlib_present());
+  if (matplotlib_present()) CHECK(is_png(dir / "figures" / "fig05_porosity.png"));
 }
 
 TEST_CASE("study: 3 shards and a merge give the report of the study run in one go") {
