@@ -369,6 +369,12 @@ class Runner {
       while (g_study_signal == 0 && running_.size() < jobs_ && next < todo_.size()) {
         const StudyRun* r = todo_[next++];
         const fs::path folder = dir_ / "scenarios" / r->folder;
+        // Finished since this study started, by another study on the same folder: launching it
+        // would start it afresh over its results.
+        if (state_of(folder) == RunState::finished) {
+          note_finished_elsewhere(*r);
+          continue;
+        }
         if (held_elsewhere(folder)) {   // another study, or a run a killed study left going
           note_busy(*r);
           continue;
@@ -410,6 +416,12 @@ class Runner {
     } catch (const std::exception&) {
       return false;   // cannot tell: the run's own lock decides
     }
+  }
+
+  void note_finished_elsewhere(const StudyRun& r) {
+    ++finished_elsewhere_;   // done, but not timed here: not in the time-left estimate
+    std::cerr << (tty_ ? "\n" : "") << "dempack study: " << r.folder
+              << " was finished by another process meanwhile; its results are kept\n";
   }
 
   void note_busy(const StudyRun& r) {
@@ -477,7 +489,7 @@ class Runner {
                                                         running, left, jobs_);
     // On a terminal the line is rewritten in place; in a log each update is a line of its own.
     std::fprintf(stderr, "%sstudy '%s': %zu of %zu done, %zu running, %zu left%s; %s%s", tty_ ? "\r\033[K" : "",
-                 study_.name.c_str(), done_ + already_, already_ + todo_.size(), running_.size(), left,
+                 study_.name.c_str(), done_ + already_ + finished_elsewhere_, already_ + todo_.size(), running_.size(), left,
                  failed_ ? (", " + std::to_string(failed_) + " failed").c_str() : "", study::time_left_text(t).c_str(),
                  tty_ ? "" : "\n");
   }
@@ -488,7 +500,7 @@ class Runner {
   std::size_t jobs_;
   std::uint64_t threads_;
   std::vector<Child> running_;
-  std::size_t done_ = 0, failed_ = 0, busy_ = 0;
+  std::size_t done_ = 0, failed_ = 0, busy_ = 0, finished_elsewhere_ = 0;
   double finished_seconds_ = 0;
   std::size_t already_ = 0;
   double earlier_seconds_ = 0;
