@@ -4,6 +4,9 @@
 #include <doctest/doctest.h>
 
 #include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -489,4 +492,60 @@ TEST_CASE("study: a run another process is running is skipped, and run once that
   REQUIRE(again.status == 0);
   CHECK(again.err.find("1 already finished, 1 to run") != std::string::npos);
   CHECK(again.err.find("skipped") == std::string::npos);
+}
+
+TEST_CASE("study: a run that another process finished meanwhile is kept, not started again") {
+  const std::string file = write_tiny("tiny_study_race");
+  const fs::path dir = "tiny_race";
+  fs::remove_all(dir);
+  const std::vector<std::string> args = {file, "--replicates", "1", "--jobs", "1", "--threads", "1", "--no-plots",
+                                         "--out", dir.string()};
+  // The first study: started, and held still (SIGSTOP) as soon as it has launched its first run,
+  // so that its list of runs to do is made and three of them are still ahead of it.
+  std::vector<std::string> words = {dempack::test::dempack_program(), "study"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&io, 2, "tiny_race_first.err", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t first = -1;
+  REQUIRE(::posix_spawn(&first, argv[0], &io, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&io);
+  const fs::path first_log = dir / "logs" / "hertz_cohesion_rep1.log";
+  for (int k = 0; k < 60000 && !fs::exists(first_log); ++k) ::usleep(1000);
+  REQUIRE(fs::exists(first_log));
+  REQUIRE(::kill(first, SIGSTOP) == 0);
+
+  // The second study, on the same folder, does the rest meanwhile (the first run is the first
+  // study's: running, so skipped, or finished by then).
+  const auto second = run_dempack("study", args);
+  CAPTURE(second.err);
+  CHECK(second.status == 0);
+  const std::vector<std::string> others = {"hertz_none_rep1", "hooke_cohesion_rep1", "hooke_none_rep1"};
+  std::map<std::string, std::string> summaries;
+  for (const auto& f : others) {
+    summaries[f] = read_text((dir / "scenarios" / f / "summary.json").string());
+    CHECK(!summaries[f].empty());
+  }
+
+  REQUIRE(::kill(first, SIGCONT) == 0);
+  int status = 0;
+  REQUIRE(::waitpid(first, &status, 0) == first);
+  const std::string err = read_text("tiny_race_first.err");
+  CAPTURE(err);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  std::size_t kept = 0;
+  for (std::size_t at = err.find("was finished by another process meanwhile"); at != std::string::npos;
+       at = err.find("was finished by another process meanwhile", at + 1))
+    ++kept;
+  CHECK(kept == others.size());
+  for (const auto& f : others) {
+    CAPTURE(f);
+    CHECK(read_text((dir / "scenarios" / f / "summary.json").string()) == summaries[f]);   // not run again
+  }
+  CHECK(err.find("4 of 4 done") != std::string::npos);
 }
