@@ -514,6 +514,15 @@ TEST_CASE("study: a run that another process finished meanwhile is kept, not sta
   pid_t first = -1;
   REQUIRE(::posix_spawn(&first, argv[0], &io, nullptr, argv.data(), environ) == 0);
   posix_spawn_file_actions_destroy(&io);
+  // A failed REQUIRE below must not leave the first study stopped behind the test.
+  struct Reaper {
+    pid_t& pid;
+    ~Reaper() {
+      if (pid <= 0) return;
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+  } reaper{first};
   const fs::path first_log = dir / "logs" / "hertz_cohesion_rep1.log";
   for (int k = 0; k < 60000 && !fs::exists(first_log); ++k) ::usleep(1000);
   REQUIRE(fs::exists(first_log));
@@ -534,6 +543,7 @@ TEST_CASE("study: a run that another process finished meanwhile is kept, not sta
   REQUIRE(::kill(first, SIGCONT) == 0);
   int status = 0;
   REQUIRE(::waitpid(first, &status, 0) == first);
+  first = -1;   // reaped
   const std::string err = read_text("tiny_race_first.err");
   CAPTURE(err);
   CHECK(WIFEXITED(status));
