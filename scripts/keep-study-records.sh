@@ -15,8 +15,17 @@ if [ $# -ne 2 ]; then
 fi
 study=$1 archive=$2
 [ -d "$study/scenarios" ] || { echo "keep-study-records: $study/scenarios: no such folder" >&2; exit 1; }
-files=(summary.json scenario.toml rdf.csv coordination_distribution.csv force_distribution_pair.csv
-       force_distribution_wall.csv net_force_distribution.csv)
+# summary.json last: it is what marks a kept run as complete (a copy stopped half way, a full disk
+# or a Ctrl-C, is then copied again by the next call, not taken as kept).
+files=(scenario.toml rdf.csv coordination_distribution.csv force_distribution_pair.csv
+       force_distribution_wall.csv net_force_distribution.csv summary.json)
+# One archive per study: the quick, reduced and full studies name their runs alike, and records of
+# one kept over another's would be refused, or worse mixed, when the archive is resumed.
+if [ -f "$study/study.toml" ] && [ -f "$archive/study.toml" ] && ! cmp -s "$study/study.toml" "$archive/study.toml"; then
+  echo "keep-study-records: $archive holds the records of another study (its study.toml differs from" \
+       "$study/study.toml): choose another archive folder" >&2
+  exit 1
+fi
 mkdir -p "$archive/scenarios"
 [ -f "$study/study.toml" ] && cp "$study/study.toml" "$archive/"
 kept=0
@@ -29,8 +38,9 @@ for run in "$study"/scenarios/*/; do
   grep -q '"analysis"' "$summary" || continue
   [ -f "$archive/scenarios/$name/summary.json" ] && cmp -s "$summary" "$archive/scenarios/$name/summary.json" && continue
   mkdir -p "$archive/scenarios/$name"
+  rm -f "$archive/scenarios/$name/summary.json"   # until the others are copied: not yet kept
   for f in "${files[@]}"; do
-    [ -f "$run/$f" ] && cp "$run/$f" "$archive/scenarios/$name/"
+    if [ -f "$run/$f" ]; then cp "$run/$f" "$archive/scenarios/$name/"; fi
   done
   kept=$((kept + 1))
 done

@@ -140,8 +140,16 @@ bool written_by_pack(const std::string& name) {
       "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures",
       folder_lock_file};
   if (fixed.count(name)) return true;
-  // A file being written atomically (name.tmp) that a kill left behind.
-  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) return written_by_pack(name.substr(0, name.size() - 4));
+  // A file being written atomically (name.tmp, or name.PID.tmp where several processes may write
+  // it: a study's scenario.toml) that a kill left behind.
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) {
+    std::string base = name.substr(0, name.size() - 4);
+    const auto dot = base.rfind('.');
+    if (dot != std::string::npos && dot + 1 < base.size() &&
+        base.find_first_not_of("0123456789", dot + 1) == std::string::npos)
+      base.resize(dot);
+    return written_by_pack(base);
+  }
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
 }
 

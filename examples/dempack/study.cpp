@@ -156,7 +156,7 @@ Study build_study(const Args& a) {
   for (const std::string& s : a.all("--set")) {
     // The axes are applied after --set: an override of a key that an axis sets would be silently
     // undone in the runs of that axis value.
-    const std::string key = s.substr(0, s.find('='));
+    const std::string key(Scenario::override_key(s));
     for (const auto& axis : study.axes)
       if (!axis.key.empty() && axis.key == key)
         throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
@@ -175,7 +175,7 @@ Study build_study(const Args& a) {
 /// after --set, so the override would be silently undone in that run.
 void refuse_undone_sets(const Args& a, const Study& study, const std::vector<const StudyRun*>& chosen) {
   for (const std::string& s : a.all("--set")) {
-    const std::string key = s.substr(0, s.find('='));
+    const std::string key(Scenario::override_key(s));
     for (const StudyRun* r : chosen)
       if (const std::string by = study.axis_setting(key, r->value); !by.empty())
         throw InputError("--set", s, "sets a key that the study's condition " + by + " sets itself in run " + r->folder +
@@ -278,18 +278,22 @@ struct Child {
   Clock::time_point started;
 };
 
-/// Starts `dempack pack` for one run, stdout and stderr to its log.
-pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads) {
+/// Starts `dempack pack` for one run, stdout and stderr to its log. `state`: the folder's, seen with
+/// its lock free (a finished run is never launched: --force would replace its results).
+pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads, RunState state) {
   const fs::path folder = dir / "scenarios" / r.folder;
+  if (state == RunState::finished) throw std::logic_error("launch: " + folder.string() + " holds a finished run");
   std::vector<std::string> args = {"dempack", "pack"};
-  if (state_of(folder) == RunState::resumable) {
+  if (state == RunState::resumable) {
     args.insert(args.end(), {"--resume", folder.string()});
   } else {
     fs::create_directories(folder);
     Scenario s = r.scenario;
     s.output.out_dir = folder.string();
-    // Atomically: a second study started on this folder may be reading it.
-    io::write_file_atomically(folder / "scenario.toml", s.to_toml(), "scenario");
+    // Atomically: a second study started on this folder may be reading it; through a temporary of
+    // this process's own, as two studies may write it at once.
+    io::write_file_atomically(folder / "scenario.toml", s.to_toml(), "scenario",
+                              "." + std::to_string(::getpid()) + ".tmp");
     // --force: the folder holds only the scenario.toml written here (or the remains of a run
     // killed before its first checkpoint).
     args.insert(args.end(), {(folder / "scenario.toml").string(), "--out", folder.string(), "--force"});
@@ -369,17 +373,20 @@ class Runner {
       while (g_study_signal == 0 && running_.size() < jobs_ && next < todo_.size()) {
         const StudyRun* r = todo_[next++];
         const fs::path folder = dir_ / "scenarios" / r->folder;
-        // Finished since this study started, by another study on the same folder: launching it
-        // would start it afresh over its results.
-        if (state_of(folder) == RunState::finished) {
-          note_finished_elsewhere(*r);
-          continue;
-        }
+        // The lock before the state: a run that another process finishes between a look at its
+        // state and a look at its lock would be seen unfinished and free, and started afresh over
+        // its results. Once the lock is free, no process is writing the folder.
         if (held_elsewhere(folder)) {   // another study, or a run a killed study left going
           note_busy(*r);
           continue;
         }
-        running_.push_back({r, launch(*r, dir_, threads_), Clock::now()});
+        // Finished since this study started, by another study on the same folder.
+        const RunState state = state_of(folder);
+        if (state == RunState::finished) {
+          note_finished_elsewhere(*r);
+          continue;
+        }
+        running_.push_back({r, launch(*r, dir_, threads_, state), Clock::now()});
       }
       if (g_study_signal != 0 && !forwarded_) forward_signal();
       if (g_study_signal != 0) next = todo_.size();

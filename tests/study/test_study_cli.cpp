@@ -137,6 +137,38 @@ TEST_CASE("study --print lists the paper's 60 runs, and --only and --shard selec
   for (const auto& [run, count] : seen) CHECK(count == 1);
 }
 
+TEST_CASE("examples/slurm/study_array.sbatch runs the task's shard, of the array's size or of SHARDS") {
+  const std::string script = std::string(DEMPACK_SOURCE_DIR) + "/examples/slurm/study_array.sbatch";
+  // What a task of `sbatch --array=...` sees, with --print so that nothing runs.
+  const auto task = [&](const std::string& env) {
+    const std::string cmd = env + " DEMPACK=" + dempack::test::shell_quote(dempack::test::dempack_program()) + " bash " +
+                            dempack::test::shell_quote(script) + " --print >slurm_task.out 2>&1";
+    const int status = std::system(cmd.c_str());
+    return std::make_pair(status, read_text("slurm_task.out"));
+  };
+  const auto reference = run_dempack("study", {"--print", "--shard", "2/3"});
+  REQUIRE(reference.status == 0);
+  const auto share = [](const std::string& text) {   // the runs listed, without the header line
+    auto l = lines(text);
+    l.erase(l.begin());
+    return l;
+  };
+  // Task 2 of --array=1-3.
+  const auto [whole, whole_out] = task("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=3");
+  CAPTURE(whole_out);
+  REQUIRE(whole == 0);
+  CHECK(whole_out.find("runs/study-shards/shard2/") != std::string::npos);
+  CHECK(share(whole_out) == share(reference.out));
+  // Task 2 submitted again alone (--array=2): the same share only when SHARDS gives the size.
+  const auto [again, again_out] = task("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=1 SHARDS=3");
+  CAPTURE(again_out);
+  REQUIRE(again == 0);
+  CHECK(share(again_out) == share(reference.out));
+  const auto [alone, alone_out] = task("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=1");
+  CHECK(alone != 0);   // --shard 2/1: refused, not a wrong share
+  CHECK(alone_out.find("--shard") != std::string::npos);
+}
+
 TEST_CASE("study: bad input is refused before any work, naming the flag or field") {
   const auto check = [](std::vector<std::string> args, const std::string& names) {
     args.push_back("--out");
@@ -157,6 +189,9 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--set", "particles.mean_radius=1e-4"}, "--only radius");   // an axis key: each run sets it
   // Keys a condition sets, in its `set` or its `when`: the override would be undone there.
   check({"--set", "model.cohesion=vdw"}, "condition cohesion=");
+  // Blanks around '=' are read as `dempack pack --set` reads them: the same key, the same refusal.
+  check({"--set", "model.cohesion = vdw"}, "condition cohesion=");
+  check({"--set", " particles.mean_radius =1e-4"}, "--only radius");
   check({"--only", "cohesion=none", "--set", "model.cohesion=vdw"}, "condition cohesion=none");
   check({"--reading", "surface-energy", "--set", "material.surface_energy=0.5"}, "material.surface_energy=0.5");
   check({"--quick", "--reduced"}, "--quick");
@@ -438,6 +473,26 @@ TEST_CASE("scripts/keep-study-records.sh keeps what a study needs to resume and 
   // Kept again with nothing new: nothing copied.
   REQUIRE(std::system(keep.c_str()) == 0);
   CHECK(read_text("keep.out").find("0 new or changed run(s)") != std::string::npos);
+  // A kept run without its summary (a copy stopped before its end, summary.json being copied last)
+  // is not kept yet: the next call copies it whole.
+  const fs::path half = fs::path("keep_archive") / "scenarios" / "hertz_none_rep1";
+  fs::remove(half / "summary.json");
+  fs::remove(half / "rdf.csv");
+  REQUIRE(std::system(keep.c_str()) == 0);
+  CHECK(read_text("keep.out").find("1 new or changed run(s)") != std::string::npos);
+  CHECK(fs::exists(half / "rdf.csv"));
+  CHECK(fs::exists(half / "summary.json"));
+  // An archive of another study is refused, and left as it was: the quick, reduced and full
+  // studies name their runs alike.
+  fs::remove_all("keep_other");
+  fs::create_directories("keep_other");
+  std::ofstream("keep_other/study.toml") << read_text("keep_src/study.toml") << "# another study\n";
+  const std::string keep_other =
+      "bash " + dempack::test::shell_quote(script) + " keep_src keep_other >keep_other.out 2>&1";
+  CHECK(std::system(keep_other.c_str()) != 0);
+  CHECK(read_text("keep_other.out").find("holds the records of another study") != std::string::npos);
+  CHECK(!fs::exists("keep_other/scenarios"));
+  CHECK(read_text("keep_other/study.toml").find("# another study") != std::string::npos);
 
   // Restored on its own, the archive gives the same report, and the study runs only the run left.
   fs::copy("keep_archive", "keep_restored", fs::copy_options::recursive);

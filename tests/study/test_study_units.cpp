@@ -23,6 +23,7 @@
 
 using dempack::InputError;
 using dempack::Study;
+using dempack::Scenario;
 
 namespace {
 
@@ -366,6 +367,30 @@ TEST_CASE("axis_setting names the condition that sets a key, in its set or its w
   }
   CHECK(at_jkr);
   CHECK_FALSE(at_none);
+}
+
+TEST_CASE("a condition's override written with blanks around '=' sets, and is found setting, its key") {
+  const std::string text = R"(name = "blanks"
+base = "paper"
+[[axis]]
+name = "cohesion"
+[[axis.condition]]
+label = "weak"
+set = [" model.cohesion = sjkr "]
+[[axis]]
+name = "radius"
+key = " particles.mean_radius "
+values = [8e-5]
+)";
+  const Study s = Study::parse_toml(text, "blanks.toml", ".");
+  CHECK(Scenario::override_key(" model.cohesion = sjkr ") == "model.cohesion");
+  CHECK(Scenario::override_key("run.dt") == "run.dt");   // no '=': the whole text is the key
+  CHECK(s.axes.back().key == "particles.mean_radius");
+  const auto runs = s.runs();
+  REQUIRE(runs.size() == 1);
+  CHECK(runs[0].scenario.model.cohesion == "sjkr");
+  CHECK(runs[0].scenario.particles.mean_radius == 8e-5);
+  CHECK(s.axis_setting("model.cohesion", runs[0].value) == "cohesion=weak");
 }
 
 TEST_CASE("a skip naming no axis or value is refused, naming the condition") {

@@ -169,6 +169,9 @@ struct Scenario {
   /// read as the key's type: a number, a non-negative integer, true / false, or a string (quotes
   /// optional).
   void apply_override(std::string_view assignment);
+  /// The key an override `section.key=value` sets, as apply_override reads it: blanks around it
+  /// removed, so that "model.cohesion = jkr" names "model.cohesion" wherever keys are compared.
+  static std::string_view override_key(std::string_view assignment);
   /// The full effective scenario as TOML, every key, with units in comments. parse_toml of this
   /// text gives back exactly this scenario (doubles are printed in their shortest exact form).
   std::string to_toml() const;
@@ -566,17 +569,24 @@ inline Scenario Scenario::parse_toml_file(const std::filesystem::path& path, con
   return parse_toml(text.str(), path.string(), base);
 }
 
+namespace detail {
+inline std::string_view trim_blanks(std::string_view v) {
+  while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+  return v;
+}
+}  // namespace detail
+
+inline std::string_view Scenario::override_key(std::string_view assignment) {
+  return detail::trim_blanks(assignment.substr(0, assignment.find('=')));
+}
+
 inline void Scenario::apply_override(std::string_view assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos)
     throw InputError("--set", assignment, "expected section.key=value (for example run.dt=5e-9)");
-  const auto trim = [](std::string_view v) {
-    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
-    while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
-    return v;
-  };
-  const std::string_view key = trim(assignment.substr(0, eq));
-  const std::string_view value = trim(assignment.substr(eq + 1));
+  const std::string_view key = override_key(assignment);
+  const std::string_view value = detail::trim_blanks(assignment.substr(eq + 1));
   bool found = false;
   detail::visit_scenario_fields(*this, [&](std::string_view sec, std::string_view k, auto& field, std::string_view) {
     const std::string full_key = detail::scenario_key_name(sec, k);

@@ -296,7 +296,7 @@ inline StudyAxis parse_axis(const toml::node& n, std::size_t k) {
     throw InputError(where + "key", key ? study_string(*key, where + "key") : "(missing)",
                      "an axis has either a key with values or [[axis.condition]] tables, not both");
   if (key) {
-    axis.key = study_string(*key, where + "key");
+    axis.key = std::string(Scenario::override_key(study_string(*key, where + "key")));
     return parse_key_axis(t, where, std::move(axis));
   }
   for (const char* k2 : {"values", "labels", "numeric", "paper"})
@@ -545,7 +545,7 @@ inline bool Study::when_holds(std::string_view condition, const std::vector<std:
 inline std::string Study::axis_setting(std::string_view key, const std::vector<std::size_t>& value) const {
   const auto writes = [&](const std::vector<std::string>& overrides) {
     for (const std::string& o : overrides)
-      if (std::string_view(o).substr(0, o.find('=')) == key) return true;
+      if (Scenario::override_key(o) == key) return true;
     return false;
   };
   for (std::size_t a = 0; a < axes.size(); ++a) {
