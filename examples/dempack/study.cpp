@@ -15,6 +15,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -203,10 +204,21 @@ void claim_folder(const Study& study, const fs::path& dir) {
   const fs::path file = dir / "study.toml";
   const std::string text = study.to_toml();
   const bool claimed = fs::exists(file);
-  if (claimed && study::detail::read_file(file) != text)
+  if (claimed && study::detail::read_file(file) != text) {
+    // A base scenario file is kept by its absolute path: a study folder copied to another machine,
+    // or a checkout moved, names a file that is not there any more.
+    std::string moved;
+    try {
+      const Study there = Study::parse_toml_file(file);
+      if (there.base != study.base && there.base != "paper" && there.base != "default" && !fs::exists(there.base))
+        moved = "; its base scenario " + there.base + " does not exist (moved?): if " + study.base +
+                " is that file, write its path on the base line of " + file.string();
+    } catch (const std::exception&) {
+    }
     throw InputError("--out", dir.string(),
-                     "holds a different study (its study.toml differs from this one's): choose another --out, or "
-                     "run the study as it was defined there");
+                     "holds a different study (its study.toml differs from this one's)" + moved +
+                         ": choose another --out, or run the study as it was defined there");
+  }
   fs::create_directories(dir / "scenarios");
   fs::create_directories(dir / "logs");
   if (claimed) return;
@@ -457,15 +469,18 @@ class Runner {
       const fs::path folder = dir_ / "scenarios" / c.run->folder;
       const bool in_use = WIFEXITED(status) && WEXITSTATUS(status) == folder_in_use_status;
       std::string unreadable;
-      bool finished = false;
+      std::optional<study::RunRecord> record;
       try {
-        finished = ok && state_of(folder) == RunState::finished;
+        if (ok) record = study::read_run(folder);
       } catch (const std::exception& e) {   // a summary that cannot be read: that run failed
         unreadable = e.what();
       }
+      const bool finished = record.has_value();
       if (finished) {
         ++done_;
-        finished_seconds_ += seconds;
+        // The run's whole wall time, as for the runs finished before this session: a resumed run
+        // took more than this session's part of it, and the estimate would otherwise be too low.
+        finished_seconds_ += std::isfinite(record->wall_seconds) ? record->wall_seconds : seconds;
       } else if (in_use) {   // another process took the folder between our look and the run's lock
         note_busy(*c.run);
       } else if (!interrupted() || !unreadable.empty()) {

@@ -386,6 +386,17 @@ TEST_CASE("study: a base scenario file relative to the study file is found again
   const auto results = read_csv(fs::path("rel_merged") / "results.csv");
   REQUIRE(results.size() == 2);
   for (const auto& row : results) CHECK(row.at("status") == "finished");
+
+  // The study file and its base moved (a checkout moved, records restored elsewhere): the folder's
+  // study.toml names the old place, and the refusal says so and how to mend it.
+  fs::remove_all("rel_moved");
+  fs::rename("rel_study", "rel_moved");
+  const auto moved = run_dempack("study", {"rel_moved/study.toml", "--out", "rel_s1", "--threads", "1", "--no-plots"});
+  CAPTURE(moved.err);
+  CHECK(moved.status == 2);
+  CHECK(moved.err.find("holds a different study") != std::string::npos);
+  CHECK(moved.err.find("does not exist (moved?)") != std::string::npos);
+  CHECK(moved.err.find(fs::absolute("rel_moved/base.toml").lexically_normal().string()) != std::string::npos);
 }
 
 TEST_CASE("study: a record made otherwise than the study defines it is refused, and left out of a report") {
