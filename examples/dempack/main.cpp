@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "folder_lock.hpp"
+#include "stop_signals.hpp"
 
 namespace {
 
@@ -32,6 +33,7 @@ void usage(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dempack::cli::ignore_broken_pipes();
   if (argc < 2) {
     usage(std::cerr);
     return 2;

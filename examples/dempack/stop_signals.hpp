@@ -1,7 +1,8 @@
 #pragma once
 // The signals that stop a run or a study cleanly, each running scenario writing its checkpoint
 // first: Ctrl-C (SIGINT), kill (SIGTERM), and a closed terminal (SIGHUP). A hang-up is left
-// alone where the program was started to ignore it (nohup): there the work must go on.
+// alone where the program was started to ignore it (nohup): there the work must go on. (A broken
+// pipe is ignored from the start of main(): ignore_broken_pipes.)
 #include <signal.h>
 
 #include <csignal>
@@ -14,5 +15,10 @@ inline void on_stop_signals(void (*handler)(int)) {
   struct sigaction now {};
   if (::sigaction(SIGHUP, nullptr, &now) == 0 && now.sa_handler != SIG_IGN) std::signal(SIGHUP, handler);
 }
+
+/// A broken pipe on stdout or stderr (the reader of `2>&1 | tee log` gone) would by default kill
+/// the program at its next line of output, a run without its checkpoint. Ignored, that write fails
+/// and the run goes on to its end, its results in files.
+inline void ignore_broken_pipes() { std::signal(SIGPIPE, SIG_IGN); }
 
 }  // namespace dempack::cli

@@ -4,7 +4,13 @@
 // on j = -force on i), once settled by the solver (the record conventions match the solver's).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <dempack/analysis/forces.hpp>
 #include <dempack/analysis/from_simulation.hpp>
@@ -107,4 +113,61 @@ TEST_CASE("forces from the solver: van der Waals across a gap is in the net forc
   CHECK(f.pair.normal.empty());
   REQUIRE(f.net.size() == 2);
   CHECK(f.net[0] > 0);
+}
+
+// Figures 12-14 are these histograms. Samples at the quantiles of an exponential law with mean f0
+// (the classic shape of a granular bed's contact forces): each bin's probability density must be
+// the law's mean density over that bin, (exp(-lo/f0) - exp(-hi/f0)) / width, to within the
+// count of one sample; the densities integrate to 1, and f_mid_over_mean is the bin centre over
+// the samples' mean.
+TEST_CASE("force distribution files: the density of exponential forces, bin by bin, and the CSV's columns") {
+  constexpr double f0 = 2.5e-7;   // N, about a 75 um sphere's weight
+  constexpr std::size_t samples = 200000, bins = 50;
+  std::vector<double> f(samples);
+  double sum = 0;
+  for (std::size_t k = 0; k < samples; ++k) {
+    f[k] = -f0 * std::log1p(-(static_cast<double>(k) + 0.5) / static_cast<double>(samples));
+    sum += f[k];
+  }
+  const double mean = sum / static_cast<double>(samples);
+  const analysis::Histogram h = analysis::histogram(f, bins);
+  REQUIRE(h.counts.size() == bins);
+  CHECK(h.total == samples);
+  const double largest = *std::max_element(f.begin(), f.end());
+  CHECK(h.hi(bins - 1) == doctest::Approx(largest).epsilon(1e-12));   // the largest sample is in the last bin
+  std::size_t counted = 0;
+  for (std::size_t c : h.counts) counted += c;
+  CHECK(counted == samples);
+
+  const std::filesystem::path file = "force_histogram_test.csv";
+  analysis::detail::write_histogram(file, f, bins);
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "f_lo_N,f_hi_N,f_mid_over_mean,count,probability_density_per_N");
+  double integral = 0;
+  std::size_t rows = 0, compared = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
+    REQUIRE(v.size() == 5);
+    const double lo = v[0], hi = v[1], width = hi - lo;
+    CHECK(lo == doctest::Approx(h.lo(rows)).epsilon(1e-11));
+    CHECK(v[2] == doctest::Approx(0.5 * (lo + hi) / mean).epsilon(1e-10));
+    CHECK(v[3] == static_cast<double>(h.counts[rows]));
+    integral += v[4] * width;
+    const double expected = (std::exp(-lo / f0) - std::exp(-hi / f0)) / width;   // 1/N
+    const double one_sample = 1.0 / (static_cast<double>(samples) * width);
+    if (expected * width * static_cast<double>(samples) > 50) {   // bins with 50 or more samples
+      CHECK(std::abs(v[4] - expected) <= 1.01 * one_sample);
+      ++compared;
+    }
+    ++rows;
+  }
+  CHECK(rows == bins);
+  CHECK(compared >= 20);
+  CHECK(integral == doctest::Approx(1.0).epsilon(1e-9));
+  // The mean of the exponential samples is f0 (to the quantile rule's error at the tail).
+  CHECK(mean == doctest::Approx(f0).epsilon(2e-4));
 }

@@ -109,6 +109,8 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
       {"--set run.dt=1e-7", "run.dt"},
       {"--set box.x=1e-4", "box.x"},
       {"--set particles.colour=3", "particles.colour"},
+      // Above a TOML integer: its scenario.toml and checkpoint could not be read back.
+      {"--set output.snapshot_every_steps=10000000000000000000", "output.snapshot_every_steps"},
       {"--bogus", "--bogus"},
   };
   for (const auto& c : cases) {
@@ -490,4 +492,36 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
     CHECK(dempack::read_checkpoint(d / "checkpoint.bin").step > 0);   // the signal's, not step 0's
     CHECK(!lock_held(d));   // released when the process ended
   }
+}
+
+TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the run; it finishes") {
+  const fs::path d = fresh_dir("broken_pipe");
+  int pipe_fd[2];
+  REQUIRE(::pipe(pipe_fd) == 0);
+  std::vector<std::string> all = {dempack_bin, "pack"};
+  std::istringstream words(small_bed + " --set run.max_time=0.0004 --out " + d.string());
+  for (std::string w; words >> w;) all.push_back(w);
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(pipe_fd[0]);
+    ::dup2(pipe_fd[1], 1);
+    ::dup2(pipe_fd[1], 2);
+    ::signal(SIGPIPE, SIG_DFL);   // as a shell starts it
+    ::execv(dempack_bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  // The reader is gone before the first line: every write of the run meets a broken pipe.
+  ::close(pipe_fd[0]);
+  ::close(pipe_fd[1]);
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  INFO("status " << status);
+  CHECK_FALSE(WIFSIGNALED(status));
+  CHECK(WIFEXITED(status));
+  const std::string summary = slurp(d / "summary.json");
+  CHECK(json_string_field(summary, "stop_reason") == "time_cap");
 }

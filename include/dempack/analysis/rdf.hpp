@@ -11,6 +11,12 @@
 // The uncorrected g_ideal (full shells 4/3 pi (r_k+1^3 - r_k^3), what a code without the
 // correction prints) is reported next to it; it falls below 1 where shells leave D.
 //
+// Bins are [k w, (k+1) w) from r = 0, so r = d is a bin edge when w divides d (the default 0.02 d):
+// the contacts of a settled monosized bed, at d less overlaps of about 1e-4 d, all fall in the bin
+// below it, and the first peak reads d - w/2 (0.99 d). Kept so: the study records made so far hold
+// only these bins. A caller who wants the contact peak in the middle of a bin picks w with
+// d / w = n + 1/2 (for example w = d / 49.5).
+//
 // D is the box with its top lowered to the bed surface h_bed (porosity.hpp): the box above a
 // settled bed is empty and would halve rho. So g -> 1 means "the mean density of the bed",
 // with the wall layers included in the mean.

@@ -460,6 +460,10 @@ void scenario_read_text(std::string_view text, const std::string& field, T& out)
     const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
     if (s.empty() || res.ec != std::errc{} || res.ptr != s.data() + s.size())
       throw InputError(field, s, "must be a non-negative integer");
+    // TOML integers are signed 64-bit: a larger value would be written into the run's
+    // scenario.toml and checkpoint, and neither could be read back (no resume).
+    if (v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+      throw InputError(field, s, "must be at most 9223372036854775807 (2^63 - 1)");
     out = v;
   } else if constexpr (std::is_same_v<T, SizeDistributionKind>) {
     out = parse_size_distribution(s, field);

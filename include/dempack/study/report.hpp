@@ -59,13 +59,18 @@ inline const std::vector<Quantity>& quantities() {
       {"mean_contact_force_N", {"paper_comparable", "mean_contact_force_N"},
        "mean |F| over particle-particle contacts, N"},
       {"porosity_bulk", {"porosity", "bulk", "porosity"},
-       "porosity of the bulk region, two mean diameters away from walls, floor and surface"},
+       "porosity of a box kept two mean diameters from walls, floor and surface where the bed is deep enough; "
+       "in a thinner bed the floor and surface margins are shrunk to a quarter of the bed height (a box then holds "
+       "the ordered floor layer; summary.json gives the margins used: porosity.bulk.margin_m)"},
       {"porosity_top", {"porosity", "top", "porosity"}, "1 - V_solid / (A h_top), h_top the highest sphere top"},
       {"coordination_with_walls", {"coordination", "mean_with_walls"},
        "mean contacts per particle counting wall contacts (centre-wall distance below 1.01 r_i)"},
       {"coordination_without_rattlers", {"coordination", "mean_without_rattlers"},
-       "mean particle-particle contacts over particles with at least one"},
-      {"rdf_first_peak_r_over_d", {"rdf", "first_peak_r_over_d"}, "position of the RDF's first peak, mean diameters"},
+       "mean particle-particle contacts over the particles that are not rattlers (a rattler has fewer than two); "
+       "their contacts with rattlers still count"},
+      {"rdf_first_peak_r_over_d", {"rdf", "first_peak_r_over_d"},
+       "position of the RDF's first peak, mean diameters: the centre of the bin of largest g; bins [k w, (k+1) w), "
+       "w = 0.02 d by default (analysis.rdf_bin_diameters), so a monosized bed's contacts (at d less overlaps of 1e-4 d) fall in [0.98, 1.00) d and read 0.99"},
   };
   return q;
 }
