@@ -95,3 +95,31 @@ TEST_CASE("report: invalid options and packings are refused with the field named
   bad.position[2].x() = 7.0;   // outside [0, 3]
   CHECK_THROWS_WITH_AS(analysis::analyze(bad, {}), doctest::Contains("outside the box"), InputError);
 }
+
+// What the study's tables read: the paper_comparable numbers, checked by value on a lattice whose
+// answers are known. A 4 x 4 x 4 simple-cubic block of touching spheres: the bed porosity is the
+// lattice's 1 - pi/6 exactly (h_bed is the top face, porosity.hpp); 3 x 3 x 4 x 4 = 144 touching
+// pairs over 64 spheres give Z = 4.5. Two made-up records: a pair force of 2e-6 N on sphere 0 (so
+// -2e-6 N on sphere 1) and a floor force of 1e-6 N on sphere 0: mean |F| over pair contacts 2e-6 N,
+// net forces 3e-6 N and 2e-6 N, the mean over the 64 spheres 5e-6 / 64 N.
+TEST_CASE("report: paper_comparable holds the bed porosity, Z over all spheres and the force means, by value") {
+  analysis::Packing p = test::lattice(test::Lattice::simple_cubic, 4, 1e-3);
+  REQUIRE(p.size() == 64);
+  p.contacts = std::vector<analysis::ContactRecord>{{0, 1, 2e-6, Vec3(0, 0, 2e-6)}, {0, -5, 1e-6, Vec3(0, 0, 1e-6)}};
+  const std::filesystem::path dir = "report_test_values";
+  std::filesystem::remove_all(dir);
+  const json::Value v = analysis::analyze_and_write(p, {}, dir);
+  const auto number = [&](std::initializer_list<std::string_view> path) {
+    const json::Value* x = v.find_path(path);
+    REQUIRE(x != nullptr);
+    return x->number();
+  };
+  CHECK(number({"paper_comparable", "porosity"}) == doctest::Approx(1 - pi / 6).epsilon(1e-12));
+  CHECK(number({"paper_comparable", "porosity"}) == number({"porosity", "bed", "porosity"}));
+  CHECK(number({"paper_comparable", "coordination_number"}) == doctest::Approx(4.5).epsilon(1e-15));
+  CHECK(number({"coordination", "pair_contacts"}) == 144);
+  CHECK(number({"coordination", "rattlers"}) == 0);   // a corner sphere has 3 contacts
+  CHECK(number({"paper_comparable", "mean_contact_force_N"}) == doctest::Approx(2e-6).epsilon(1e-15));
+  CHECK(number({"paper_comparable", "mean_net_force_per_particle_N"}) == doctest::Approx(5e-6 / 64).epsilon(1e-15));
+  std::filesystem::remove_all(dir);
+}
