@@ -428,8 +428,9 @@ TEST_CASE("pack: a folder another process is running in is refused, before anyth
 
 namespace {
 
-/// `dempack pack ARGS` started in the background (stdout and stderr to /dev/null); its pid.
-pid_t start_pack(const std::vector<std::string>& args) {
+/// `dempack pack ARGS` started in the background, stdout and stderr to `out` (default /dev/null),
+/// the signals as a shell leaves them; its pid.
+pid_t start_pack(const std::vector<std::string>& args, int out = -1) {
   std::vector<std::string> all = {dempack_bin, "pack"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -438,10 +439,11 @@ pid_t start_pack(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    const int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
+    const int to = out >= 0 ? out : ::open("/dev/null", O_RDWR);
+    ::dup2(to, 1);
+    ::dup2(to, 2);
     ::signal(SIGHUP, SIG_DFL);   // as from a terminal, even where the tests run under nohup
+    ::signal(SIGPIPE, SIG_DFL);
     ::execv(dempack_bin.c_str(), argv.data());
     ::_exit(127);
   }
@@ -497,23 +499,11 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
 TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the run; it finishes") {
   const fs::path d = fresh_dir("broken_pipe");
   int pipe_fd[2];
-  REQUIRE(::pipe(pipe_fd) == 0);
-  std::vector<std::string> all = {dempack_bin, "pack"};
+  REQUIRE(::pipe2(pipe_fd, O_CLOEXEC) == 0);   // the child keeps only the write end, as its output
+  std::vector<std::string> args;
   std::istringstream words(small_bed + " --set run.max_time=0.0004 --out " + d.string());
-  for (std::string w; words >> w;) all.push_back(w);
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(pipe_fd[0]);
-    ::dup2(pipe_fd[1], 1);
-    ::dup2(pipe_fd[1], 2);
-    ::signal(SIGPIPE, SIG_DFL);   // as a shell starts it
-    ::execv(dempack_bin.c_str(), argv.data());
-    ::_exit(127);
-  }
+  for (std::string w; words >> w;) args.push_back(w);
+  const pid_t pid = start_pack(args, pipe_fd[1]);
   // The reader is gone before the first line: every write of the run meets a broken pipe.
   ::close(pipe_fd[0]);
   ::close(pipe_fd[1]);
