@@ -256,6 +256,11 @@ TEST_CASE("validate names the field of every bad value the issue lists") {
   CHECK(validation_of("[run]\ndt = 0.0\n").field == "run.dt");
   CHECK(validation_of("[run]\ndt = nan\n").field == "run.dt");
   CHECK(validation_of("[run]\nmax_time = inf\n").field == "run.max_time");
+  // Infinite material constants in a file (--set refuses inf itself): infinite stiffness or force.
+  CHECK(validation_of("[material]\nhamaker_constant = inf\n").field == "material.hamaker_constant");
+  CHECK(validation_of("[material]\ncharacteristic_velocity = inf\n").field == "material.characteristic_velocity");
+  CHECK(validation_of("[wall_material]\nmin_separation = inf\n").field == "wall_material.min_separation");
+  CHECK(validation_of("[material]\ncohesion_energy_density = inf\n").field == "material.cohesion_energy_density");
   CHECK(validation_of("[run]\nmax_time = 1e9\n").field == "run.max_time");   // 1e17 steps of 1e-8 s
   CHECK(validation_of("[run]\nmin_time = 0.5\n").field == "run.min_time");   // beyond max_time
   CHECK(validation_of("[run]\nstop_mean_speed = 0.0\n").field == "run.stop_mean_speed");

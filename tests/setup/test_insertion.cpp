@@ -135,6 +135,13 @@ TEST_CASE("insertion: a box too small for the largest particle is refused before
   b = BoxSpec{};
   b.initial_porosity = 1.0;
   CHECK(field_of({75e-6}, b) == "box.initial_porosity");
+  // A porosity so close to 1 that the box is kilometres high: refused, not a placement grid that
+  // does not fit in memory (it ended in std::bad_alloc, naming nothing).
+  b = BoxSpec{};
+  b.initial_porosity = 0.999999999999;
+  CHECK(field_of(std::vector<double>(1000, 75e-6), b) == "box.initial_porosity");
+  b.initial_porosity = 0.99;   // a dilute but sensible start is still placed
+  CHECK(field_of(std::vector<double>(100, 75e-6), b) == "(accepted)");
   CHECK(field_of({75e-6, -1e-6}, BoxSpec{}) == "radius");
   CHECK(field_of({}, BoxSpec{}) == "particles.count");
 }

@@ -225,6 +225,27 @@ TEST_CASE("size distribution: bad values are refused naming the field") {
   d = law(SizeDistributionKind::uniform);
   d.uniform_width = 150e-6;
   CHECK(field_of(d) == "particles.uniform_width");
+  // Laws that keep almost no draw are refused at the draw, naming the field, instead of spinning for
+  // hours: a truncation of 1e-9 sigma keeps 8e-10 of the normal draws; mass weighting with
+  // R - 3 sigma = 0.03 um keeps about 3e-6 of them.
+  const auto draw_field = [](const SizeDistribution& law_) {
+    try {
+      draw_radii(law_, 1000, 1);
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("(accepted)");
+  };
+  d = law(SizeDistributionKind::gaussian);
+  d.gaussian_truncation_sigmas = 1e-9;
+  CHECK(field_of(d) == "(accepted)");   // a valid law, but a near-empty one
+  CHECK(draw_field(d) == "particles.gaussian_truncation_sigmas");
+  d = law(SizeDistributionKind::gaussian);
+  d.gaussian_sigma = 24.99e-6;
+  d.weighting = SizeWeighting::mass;
+  CHECK(draw_field(d) == "particles.gaussian_truncation_sigmas");
+  d.gaussian_sigma = 13.33e-6;   // the paper's law, mass-weighted: drawn
+  CHECK(draw_field(d) == "(accepted)");
   CHECK_THROWS_AS(parse_size_distribution("lognormal"), InputError);
   CHECK(parse_size_distribution("gaussian") == SizeDistributionKind::gaussian);
   CHECK_THROWS_AS(parse_size_weighting("volume"), InputError);

@@ -45,14 +45,16 @@ struct Material {
     require(friction >= 0 && std::isfinite(friction), prefix + ".friction", friction, "must be >= 0");
     require(rolling_friction >= 0 && std::isfinite(rolling_friction), prefix + ".rolling_friction",
             rolling_friction, "must be >= 0");
-    require(hamaker_constant >= 0, prefix + ".hamaker_constant", hamaker_constant, "must be >= 0");
-    require(min_separation > 0, prefix + ".min_separation", min_separation, "must be > 0");
-    require(cohesion_energy_density >= 0, prefix + ".cohesion_energy_density", cohesion_energy_density,
-            "must be >= 0");
+    require(hamaker_constant >= 0 && std::isfinite(hamaker_constant), prefix + ".hamaker_constant",
+            hamaker_constant, "must be finite and >= 0");
+    require(min_separation > 0 && std::isfinite(min_separation), prefix + ".min_separation", min_separation,
+            "must be finite and > 0");
+    require(cohesion_energy_density >= 0 && std::isfinite(cohesion_energy_density),
+            prefix + ".cohesion_energy_density", cohesion_energy_density, "must be finite and >= 0");
     require(surface_energy > 0 && std::isfinite(surface_energy), prefix + ".surface_energy", surface_energy,
             "must be > 0");
-    require(characteristic_velocity > 0, prefix + ".characteristic_velocity", characteristic_velocity,
-            "must be > 0");
+    require(characteristic_velocity > 0 && std::isfinite(characteristic_velocity),
+            prefix + ".characteristic_velocity", characteristic_velocity, "must be finite and > 0");
   }
 };
 

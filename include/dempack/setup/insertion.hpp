@@ -109,6 +109,16 @@ inline Insertion insert_particles(std::span<const double> radii, const BoxSpec& 
                      "gives a box height H = V_solid / ((1 - porosity) x y) = " + format_value(height) +
                          " m, less than the largest particle with its wall gaps (" + format_value(need) +
                          " m); use more particles, a smaller box.x / box.y or a higher porosity");
+  // A porosity very close to 1 gives a box of absurd height, whose placement grid (cells about a
+  // particle across) would not fit in memory: refused before it is allocated.
+  const auto across = [&](double extent) { return std::max(1.0, std::floor(extent / need)); };
+  const double cells = across(spec.x) * across(spec.y) * across(height);
+  const double most_cells = std::max(1e7, 64.0 * static_cast<double>(radii.size()));
+  if (!(cells <= most_cells))
+    throw InputError("box.initial_porosity", format_value(spec.initial_porosity),
+                     "gives a box height H = " + format_value(height) + " m, " + format_value(height / (2 * r_max)) +
+                         " particle diameters for " + std::to_string(radii.size()) +
+                         " particles: a start that dilute is not a packing; lower box.initial_porosity");
 
   PlacementSpec placement;
   placement.gap_fraction = f;

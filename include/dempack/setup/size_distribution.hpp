@@ -128,11 +128,23 @@ inline double mass_uniform_quantile(double lo, double hi, double q) {
   return 1.0 / std::sqrt(a - q * (a - b));
 }
 
-inline double truncated_normal(Rng& rng, double mean, double sigma, double t) {
-  for (;;) {
+/// Normal draws a truncated, possibly mass-weighted Gaussian law may take for `count` radii before
+/// it is refused as near-empty: a law that keeps fewer than one draw in a thousand (a truncation
+/// below 0.0013 sigma, or a mass weighting whose smallest radius is below a tenth of the mean)
+/// would otherwise spin for hours before any refusal. The paper's laws keep one in ten or more.
+inline std::uint64_t draw_budget(std::size_t count) { return 1000 * static_cast<std::uint64_t>(count) + 1'000'000; }
+
+/// A draw of the normal law truncated at +-t sigma; `draws` counts every normal draw taken.
+inline double truncated_normal(Rng& rng, double mean, double sigma, double t, std::uint64_t& draws,
+                               std::uint64_t budget) {
+  while (draws < budget) {
+    ++draws;
     const double z = rng.normal();
     if (std::fabs(z) <= t) return mean + sigma * z;
   }
+  throw InputError("particles.gaussian_truncation_sigmas", format_value(t),
+                   "with this law keeps fewer than one draw in a thousand: too narrow a truncation, or (mass "
+                   "weighting) too small a smallest radius against the mean");
 }
 
 }  // namespace detail
@@ -145,6 +157,8 @@ inline std::vector<double> draw_radii(const SizeDistribution& d, std::size_t cou
   Rng rng(seed, radius_stream);
   const double lo = d.min_radius(), hi = d.max_radius();
   const bool mass = d.weighting == SizeWeighting::mass;
+  std::uint64_t draws = 0;
+  const std::uint64_t budget = detail::draw_budget(count);
   for (std::size_t k = 0; k < count; ++k) {
     switch (d.distribution) {
       case SizeDistributionKind::monosized: r[k] = d.mean_radius; break;
@@ -165,10 +179,10 @@ inline std::vector<double> draw_radii(const SizeDistribution& d, std::size_t cou
       }
       case SizeDistributionKind::gaussian: {
         const double t = d.gaussian_truncation_sigmas;
-        double x = detail::truncated_normal(rng, d.mean_radius, d.gaussian_sigma, t);
+        double x = detail::truncated_normal(rng, d.mean_radius, d.gaussian_sigma, t, draws, budget);
         if (mass)
           while (rng.uniform01() >= (lo / x) * (lo / x) * (lo / x))
-            x = detail::truncated_normal(rng, d.mean_radius, d.gaussian_sigma, t);
+            x = detail::truncated_normal(rng, d.mean_radius, d.gaussian_sigma, t, draws, budget);
         r[k] = x;
         break;
       }
