@@ -223,6 +223,10 @@ json::Value time_step_json(const TimeStepReport& t) {
   o.set("hertz_time", t.hertz_time);
   o.set("dt_over_rayleigh", t.rayleigh_fraction());
   o.set("dt_over_hertz", t.hertz_fraction());
+  if (t.hooke) {
+    o.set("hooke_time", t.hooke_time);
+    o.set("dt_over_hooke", t.hooke_fraction());
+  }
   return o;
 }
 
@@ -642,6 +646,9 @@ void report_start(const Scenario& s, const Insertion& start, const TimeStepRepor
                "dempack pack: dt = %.3g s = %.3f of the Rayleigh time (%.3g s) and %.4f of the Hertz collision time "
                "(%.3g s at the largest impact speed %.3g m/s)\n",
                ts.dt, ts.rayleigh_fraction(), ts.rayleigh_time, ts.hertz_fraction(), ts.hertz_time, ts.impact_speed);
+  if (ts.hooke)
+    std::fprintf(stderr, "dempack pack: Hooke: %.1f steps per collision (t_c = %.3g s, at least %.0f needed)\n",
+                 ts.hooke_time / ts.dt, ts.hooke_time, min_steps_per_hooke_collision);
 }
 
 }  // namespace

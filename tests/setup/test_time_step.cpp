@@ -84,3 +84,28 @@ TEST_CASE("check_time_step refuses dt > 0.3 t_R unless allowed, naming run.dt") 
   CHECK_NOTHROW(check_time_step(big, true));
   CHECK_THROWS_AS(check_time_step(time_step_report(-1e-9, 75e-6, iron, 1e-3, 9.81), true), InputError);
 }
+
+TEST_CASE("check_time_step under Hooke: at least 10 steps per collision, naming run.dt") {
+  Material iron;
+  TimeStepReport paper = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81);
+  paper.hooke = true;
+  CHECK(paper.hooke_time / paper.dt == doctest::Approx(49.5).epsilon(2e-3));   // 4.95e-7 s: the paper's dt
+  CHECK_NOTHROW(check_time_step(paper, false));
+  // k_n grows as V^0.4, so t_c falls as V^-0.2: V = 1e6 m/s gives t_c = 3.1e-8 s,
+  // three steps of 1e-8 s per collision, which the Rayleigh test alone lets through.
+  iron.characteristic_velocity = 1e6;
+  TimeStepReport fast = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81);
+  CHECK(fast.hooke_time == doctest::Approx(4.95e-7 * std::pow(1e6, -0.2)).epsilon(3e-3));
+  CHECK_NOTHROW(check_time_step(fast, false));   // a Hertz run: Hooke's time does not apply
+  fast.hooke = true;
+  try {
+    check_time_step(fast, false);
+    FAIL("3 steps per Hooke collision were accepted");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "run.dt");
+    CHECK(std::string(e.what()).find("steps per Hooke collision") != std::string::npos);
+  }
+  CHECK_NOTHROW(check_time_step(fast, true));
+  fast.dt = fast.hooke_time / min_steps_per_hooke_collision;   // exactly 10 steps: accepted
+  CHECK_NOTHROW(check_time_step(fast, false));
+}

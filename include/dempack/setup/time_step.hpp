@@ -11,7 +11,9 @@
 //   omega_0 = sqrt(k_n / m*), which does not depend on the impact speed.
 // The particle-wall times (m* = m, R* = R) are longer, so the pair of smallest particles binds.
 // dt above 0.3 t_R is refused unless explicitly allowed (the usual guideline is 0.2; the paper's
-// dt = 1e-8 s is 0.123 t_R at R = 75 um).
+// dt = 1e-8 s is 0.123 t_R at R = 75 um). Under Hooke, whose contact time does not grow at low
+// impact speeds as Hertz's does and shrinks as the characteristic velocity grows, a collision must
+// also span at least 10 steps (the paper's Hooke: 50 at R = 75 um).
 #include <cmath>
 #include <limits>
 #include <string>
@@ -25,6 +27,8 @@ namespace dempack {
 
 /// Largest dt / t_R accepted without allow_large_dt.
 inline constexpr double max_rayleigh_fraction = 0.3;
+/// Fewest steps per Hooke collision (of the two smallest particles) accepted without allow_large_dt.
+inline constexpr double min_steps_per_hooke_collision = 10;
 
 /// Rayleigh wave time of a sphere of radius r (m), s.
 inline double rayleigh_time(double radius, const Material& m) {
@@ -54,6 +58,7 @@ struct TimeStepReport {
   double rayleigh_time = 0;    ///< s
   double hertz_time = 0;       ///< s, pair of smallest particles at impact_speed (elastic)
   double hooke_time = 0;       ///< s, pair of smallest particles (damped)
+  bool hooke = false;          ///< the normal law is Hooke: its collision time is checked too
 
   double rayleigh_fraction() const { return dt / rayleigh_time; }
   double hertz_fraction() const { return dt / hertz_time; }
@@ -77,11 +82,20 @@ inline TimeStepReport time_step_report(double dt, double min_radius, const Mater
   return t;
 }
 
-/// Throws InputError("run.dt", ...) when dt > max_fraction t_R, unless allow_large_dt.
+/// Throws InputError("run.dt", ...) when dt > max_fraction t_R, or under Hooke (t.hooke) when a
+/// collision spans fewer than min_steps_per_hooke_collision steps, unless allow_large_dt.
 inline void check_time_step(const TimeStepReport& t, bool allow_large_dt,
                             double max_fraction = max_rayleigh_fraction) {
   require(t.dt > 0 && std::isfinite(t.dt), "run.dt", t.dt, "must be > 0");
-  if (allow_large_dt || t.dt <= max_fraction * t.rayleigh_time) return;
+  if (allow_large_dt) return;
+  if (t.hooke && t.dt * min_steps_per_hooke_collision > t.hooke_time)
+    throw InputError("run.dt", format_value(t.dt),
+                     "gives " + format_value(t.hooke_time / t.dt) + " steps per Hooke collision (t_c = " +
+                         format_value(t.hooke_time) + " s for two of the smallest particles, R = " +
+                         format_value(t.min_radius) + " m; it shrinks as material.characteristic_velocity grows); "
+                         "at least " + format_value(min_steps_per_hooke_collision) +
+                         " are needed. Use a smaller dt, or allow it with --allow-large-dt (run.allow_large_dt = true)");
+  if (t.dt <= max_fraction * t.rayleigh_time) return;
   throw InputError("run.dt", format_value(t.dt),
                    "is " + format_value(t.rayleigh_fraction()) + " of the Rayleigh time t_R = " +
                        format_value(t.rayleigh_time) + " s of the smallest particle (R = " +
