@@ -550,8 +550,11 @@ class PackRun {
 
   int finish(StopReason reason) {
     const bool interrupted = reason == StopReason::signal;
-    // The last row of a finished run; an interrupted one leaves it to the session that resumes.
-    if (!interrupted && row_step_ != sim_.step_count()) progress(final_stats_);
+    // The last row of a finished run; an interrupted one leaves it to the session that resumes. A
+    // resumed run that stops at once (killed after a checkpoint at its stopping step) looks at the
+    // file: no step of this session has written it.
+    if (!interrupted && (row_step_ != sim_.step_count() || last_row_step(dir_ / "thermo.csv") != sim_.step_count()))
+      progress(final_stats_);
     write_checkpoint_now();
     // Killed after this checkpoint, a resumed run comes here again, and keeps the final snapshot
     // and structure row the first pass wrote: written again they would hold the contact forces

@@ -515,3 +515,27 @@ TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the 
   const std::string summary = slurp(d / "summary.json");
   CHECK(json_string_field(summary, "stop_reason") == "time_cap");
 }
+
+TEST_CASE("pack: killed after the checkpoint of its stopping step, a resumed run still writes its last thermo row") {
+  // The state such a kill leaves, made from a finished run: the checkpoint of the stopping step
+  // (0.0015 s: 150000 steps, not a multiple of the 40000-step rows), no summary, no final row.
+  const fs::path d = fresh_dir("last_row");
+  const std::string args = small_bed + " --set run.max_time=0.0015 --set output.snapshot_every_steps=0 --out " + d.string();
+  REQUIRE(run(args).status == 0);
+  const std::string whole = slurp(d / "thermo.csv");
+  const auto last_row = [](const std::string& csv) {   // without the wall-clock columns
+    std::string line = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    std::size_t at = 0;
+    for (int k = 0; k < 7; ++k) at = line.find(',', at) + 1;
+    return line.substr(0, at);
+  };
+  REQUIRE(last_row(whole).rfind("150000,", 0) == 0);
+  fs::remove(d / "summary.json");
+  std::ofstream(d / "thermo.csv") << whole.substr(0, whole.rfind('\n', whole.size() - 2) + 1);
+  REQUIRE(last_row(slurp(d / "thermo.csv")).rfind("120000,", 0) == 0);
+  const Result resumed = run("--resume " + d.string());
+  CAPTURE(resumed.output);
+  REQUIRE(resumed.status == 0);
+  CHECK(last_row(slurp(d / "thermo.csv")) == last_row(whole));
+  CHECK(json_string_field(slurp(d / "summary.json"), "stop_reason") == "time_cap");
+}
