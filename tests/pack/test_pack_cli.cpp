@@ -496,7 +496,7 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
   }
 }
 
-TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the run; it finishes") {
+TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the run, which finishes") {
   const fs::path d = fresh_dir("broken_pipe");
   int pipe_fd[2];
   REQUIRE(::pipe2(pipe_fd, O_CLOEXEC) == 0);   // the child keeps only the write end, as its output
