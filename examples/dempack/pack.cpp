@@ -134,22 +134,13 @@ bool finished_run(const fs::path& dir) { return study::read_run(dir).has_value()
 /// Whether `name` is a file `dempack pack` writes (and may replace with --force).
 bool written_by_pack(const std::string& name) {
   static const std::set<std::string> fixed = {
-      "summary.json", "summary.json.tmp", "scenario.toml", "scenario.toml.tmp", "thermo.csv", "particles.pvd", "checkpoint.bin",
-      "checkpoint.bin.tmp",
-      "structure.csv", "rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv",
-      "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv", "figures",
-      folder_lock_file};
+      "summary.json", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin", "structure.csv", "rdf.csv",
+      "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv", "force_distribution_pair.csv",
+      "force_distribution_wall.csv", "net_force_distribution.csv", "figures", folder_lock_file};
   if (fixed.count(name)) return true;
-  // A file being written atomically (name.tmp, or name.PID.tmp where several processes may write
+  // A temporary of an atomic write (name.tmp, or name.PID.tmp where several processes may write
   // it: a study's scenario.toml) that a kill left behind.
-  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) {
-    std::string base = name.substr(0, name.size() - 4);
-    const auto dot = base.rfind('.');
-    if (dot != std::string::npos && dot + 1 < base.size() &&
-        base.find_first_not_of("0123456789", dot + 1) == std::string::npos)
-      base.resize(dot);
-    return written_by_pack(base);
-  }
+  if (const std::string target = io::atomic_target_name(name); !target.empty()) return written_by_pack(target);
   return name.rfind("particles_", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0;
 }
 
@@ -376,8 +367,8 @@ class PackRun {
   }
 
   void resume() {
-    const Checkpoint c = read_checkpoint(dir_ / checkpoint_file, Model::name());
-    std::istringstream is(c.payload);
+    Checkpoint c = read_checkpoint(dir_ / checkpoint_file, Model::name());
+    std::istringstream is(std::move(c.payload));
     sim_.read_state(is);
     if (sim_.step_count() != c.step)
       throw CheckpointError("checkpoint header says step " + std::to_string(c.step) + ", its state step " +
@@ -543,7 +534,7 @@ class PackRun {
     c.wall_seconds = earlier_wall_seconds_ + std::chrono::duration<double>(Clock::now() - started_).count();
     std::ostringstream os;
     sim_.write_state(os);
-    c.payload = os.str();
+    c.payload = std::move(os).str();   // moved, not copied: the state is most of the run's memory
     write_checkpoint(dir_ / checkpoint_file, c);
     last_checkpoint_wall_ = Clock::now();
   }

@@ -210,7 +210,7 @@ void claim_folder(const Study& study, const fs::path& dir) {
     std::string moved;
     try {
       const Study there = Study::parse_toml_file(file);
-      if (there.base != study.base && there.base != "paper" && there.base != "default" && !fs::exists(there.base))
+      if (there.base != study.base && there.base_is_file() && !fs::exists(there.base))
         moved = "; its base scenario " + there.base + " does not exist (moved?): if " + study.base +
                 " is that file, write its path on the base line of " + file.string();
     } catch (const std::exception&) {
@@ -224,7 +224,7 @@ void claim_folder(const Study& study, const fs::path& dir) {
   if (claimed) return;
   // Atomically: a study killed while writing it, or a second shard reading it, never sees half;
   // through a temporary of this process's own, as shards started together both write it.
-  io::write_file_atomically(file, text, "study", "." + std::to_string(::getpid()) + ".tmp");
+  io::write_file_atomically(file, text, "study", io::process_tmp_suffix());
 }
 
 enum class RunState { finished, resumable, fresh };
@@ -304,8 +304,7 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads, RunS
     s.output.out_dir = folder.string();
     // Atomically: a second study started on this folder may be reading it; through a temporary of
     // this process's own, as two studies may write it at once.
-    io::write_file_atomically(folder / "scenario.toml", s.to_toml(), "scenario",
-                              "." + std::to_string(::getpid()) + ".tmp");
+    io::write_file_atomically(folder / "scenario.toml", s.to_toml(), "scenario", io::process_tmp_suffix());
     // --force: the folder holds only the scenario.toml written here (or the remains of a run
     // killed before its first checkpoint).
     args.insert(args.end(), {(folder / "scenario.toml").string(), "--out", folder.string(), "--force"});

@@ -55,7 +55,7 @@ TEST_CASE("Hooke collision time, V = 1 m/s: 4.95e-7 s for a 75 um pair, 5.69e-7 
 TEST_CASE("time_step_report: the smallest pair at the fall speed sqrt(2 g H)") {
   const Material iron;
   const double h = 0.8836e-3, g = 9.81;
-  const TimeStepReport t = time_step_report(1e-8, 75e-6, iron, h, g);
+  const TimeStepReport t = time_step_report(1e-8, 75e-6, iron, h, g, NormalModelKind::hertz);
   CHECK(t.impact_speed == doctest::Approx(std::sqrt(2 * g * h)).epsilon(1e-15));
   CHECK(t.rayleigh_time == doctest::Approx(8.126e-8).epsilon(0.6e-4));
   // 7.319e-7 s at 0.1 m/s, scaled by (v / 0.1)^(-1/5).
@@ -64,16 +64,16 @@ TEST_CASE("time_step_report: the smallest pair at the fall speed sqrt(2 g H)") {
   CHECK(t.rayleigh_fraction() == doctest::Approx(1e-8 / 8.126e-8).epsilon(1e-4));
   CHECK(t.hertz_fraction() == doctest::Approx(1e-8 / t.hertz_time).epsilon(1e-15));
   // The Gaussian's smallest particle (75 - 3 x 13.33 = 35 um) sets a shorter t_R, ~ R.
-  const TimeStepReport small = time_step_report(1e-8, 35.01e-6, iron, h, g);
+  const TimeStepReport small = time_step_report(1e-8, 35.01e-6, iron, h, g, NormalModelKind::hertz);
   CHECK(small.rayleigh_time == doctest::Approx(8.126e-8 * 35.01 / 75).epsilon(1e-4));
 }
 
 TEST_CASE("check_time_step refuses dt > 0.3 t_R unless allowed, naming run.dt") {
   const Material iron;
   const double t_r = rayleigh_time(75e-6, iron);
-  CHECK_NOTHROW(check_time_step(time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81), false));
-  CHECK_NOTHROW(check_time_step(time_step_report(0.3 * t_r, 75e-6, iron, 1e-3, 9.81), false));
-  const TimeStepReport big = time_step_report(0.31 * t_r, 75e-6, iron, 1e-3, 9.81);
+  CHECK_NOTHROW(check_time_step(time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hertz), false));
+  CHECK_NOTHROW(check_time_step(time_step_report(0.3 * t_r, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hertz), false));
+  const TimeStepReport big = time_step_report(0.31 * t_r, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hertz);
   try {
     check_time_step(big, false);
     FAIL("dt = 0.31 t_R was accepted");
@@ -82,22 +82,22 @@ TEST_CASE("check_time_step refuses dt > 0.3 t_R unless allowed, naming run.dt") 
     CHECK(std::string(e.what()).find("allow-large-dt") != std::string::npos);
   }
   CHECK_NOTHROW(check_time_step(big, true));
-  CHECK_THROWS_AS(check_time_step(time_step_report(-1e-9, 75e-6, iron, 1e-3, 9.81), true), InputError);
+  CHECK_THROWS_AS(check_time_step(time_step_report(-1e-9, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hertz), true), InputError);
 }
 
 TEST_CASE("check_time_step under Hooke: at least 10 steps per collision, naming run.dt") {
   Material iron;
-  TimeStepReport paper = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81);
-  paper.hooke = true;
+  const TimeStepReport paper = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hooke);
+  CHECK(paper.hooke);
   CHECK(paper.hooke_time / paper.dt == doctest::Approx(49.5).epsilon(2e-3));   // 4.95e-7 s: the paper's dt
   CHECK_NOTHROW(check_time_step(paper, false));
   // k_n grows as V^0.4, so t_c falls as V^-0.2: V = 1e6 m/s gives t_c = 3.1e-8 s,
   // three steps of 1e-8 s per collision, which the Rayleigh test alone lets through.
   iron.characteristic_velocity = 1e6;
-  TimeStepReport fast = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81);
-  CHECK(fast.hooke_time == doctest::Approx(4.95e-7 * std::pow(1e6, -0.2)).epsilon(3e-3));
-  CHECK_NOTHROW(check_time_step(fast, false));   // a Hertz run: Hooke's time does not apply
-  fast.hooke = true;
+  const TimeStepReport fast_hertz = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hertz);
+  CHECK(fast_hertz.hooke_time == doctest::Approx(4.95e-7 * std::pow(1e6, -0.2)).epsilon(3e-3));
+  CHECK_NOTHROW(check_time_step(fast_hertz, false));   // a Hertz run: Hooke's time does not apply
+  TimeStepReport fast = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hooke);
   try {
     check_time_step(fast, false);
     FAIL("3 steps per Hooke collision were accepted");

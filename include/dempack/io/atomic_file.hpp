@@ -4,6 +4,7 @@
 // over `path` (rename is atomic within a file system, POSIX).
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -12,19 +13,48 @@
 
 namespace dempack::io {
 
-/// Writes `bytes` to `path` atomically. `what` names the file in errors ("checkpoint", "summary").
-/// `tmp_suffix` names the temporary: a file that two processes may write at once (each the same
-/// bytes) needs one of its own per process.
-inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes, std::string_view what,
-                                  std::string_view tmp_suffix = ".tmp") {
+/// The temporary's suffix for a file that several processes may write at once: ".<pid>.tmp".
+inline std::string process_tmp_suffix() {
+  // Appended, not "." + std::to_string(...): GCC 12 warns (-Wrestrict) on that form, falsely.
+  std::string suffix(1, '.');
+  suffix.append(std::to_string(::getpid())).append(".tmp");
+  return suffix;
+}
+
+/// The file that a temporary named `name` replaces ("a.tmp" and "a.<pid>.tmp" give "a"), or ""
+/// when `name` is not one: a kill between write and rename leaves it behind.
+inline std::string atomic_target_name(std::string_view name) {
+  constexpr std::string_view tmp = ".tmp";
+  if (name.size() <= tmp.size() || !name.ends_with(tmp)) return "";
+  std::string_view target = name.substr(0, name.size() - tmp.size());
+  const auto dot = target.rfind('.');
+  if (dot != std::string_view::npos && dot + 1 < target.size() &&
+      target.find_first_not_of("0123456789", dot + 1) == std::string_view::npos)
+    target = target.substr(0, dot);
+  return std::string(target);
+}
+
+/// Writes the concatenation of `pieces` to `path` atomically, without joining them in memory (a
+/// checkpoint's state is most of the process's memory). `what` names the file in errors
+/// ("checkpoint", "summary"). `tmp_suffix` names the temporary: a file that two processes may
+/// write at once (each the same bytes) needs one of its own per process (process_tmp_suffix()).
+inline void write_file_atomically(const std::filesystem::path& path, std::initializer_list<std::string_view> pieces,
+                                  std::string_view what, std::string_view tmp_suffix = ".tmp") {
   const std::filesystem::path tmp = path.string() + std::string(tmp_suffix);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write " + std::string(what) + " " + tmp.string());
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 &&
-                  ::fsync(::fileno(f)) == 0;
+  bool ok = true;
+  for (std::string_view p : pieces) ok = ok && std::fwrite(p.data(), 1, p.size(), f) == p.size();
+  ok = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   std::fclose(f);
   if (!ok) throw std::runtime_error("writing " + std::string(what) + " " + tmp.string() + " failed (disk full?)");
   std::filesystem::rename(tmp, path);
+}
+
+/// Writes `bytes` to `path` atomically.
+inline void write_file_atomically(const std::filesystem::path& path, std::string_view bytes, std::string_view what,
+                                  std::string_view tmp_suffix = ".tmp") {
+  write_file_atomically(path, {bytes}, what, tmp_suffix);
 }
 
 }  // namespace dempack::io

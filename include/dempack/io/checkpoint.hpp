@@ -1,7 +1,8 @@
 #pragma once
 // Checkpoint files: a versioned header, then the solver's binary state.
 //
-//   magic "DEMPACK-CKPT\n" (13 bytes) | u64 FNV-1a hash of everything after it | u32 format version |
+//   magic "DEMPACK-CKPT\n" (13 bytes) | u64 FNV-1a hash of everything after it (with another
+//   starting value: detail::checkpoint_hash_basis) | u32 format version |
 //   u32 length + dempack version string | u32 length + model name | u32 length + scenario (TOML text) |
 //   u64 step | f64 lowest mean speed after the minimum time | f64 wall seconds so far |
 //   (version 2:) u64 consecutive equilibrium checks passed | u64 payload length | payload
@@ -21,6 +22,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include <dempack/io/atomic_file.hpp>
 #include <dempack/version.hpp>
@@ -50,8 +53,13 @@ namespace detail {
 inline constexpr char checkpoint_magic[] = "DEMPACK-CKPT\n";
 inline constexpr std::size_t checkpoint_magic_size = sizeof(checkpoint_magic) - 1;
 
-inline std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
+/// The hash's starting value. Not FNV-1a's offset basis 14695981039346656037 but that number with
+/// its last digit lost, since the first checkpoint format: kept, as the standard one would make
+/// every checkpoint written so far read as damaged. The checksum is as strong either way.
+inline constexpr std::uint64_t checkpoint_hash_basis = 1469598103934665603ull;
+
+/// FNV-1a's steps (64-bit prime) over `s`, continuing from `h` (the hash of what came before it).
+inline std::uint64_t fnv1a(std::string_view s, std::uint64_t h = checkpoint_hash_basis) {
   for (unsigned char c : s) {
     h ^= c;
     h *= 1099511628211ull;
@@ -86,6 +94,12 @@ class Reader {
     return s;
   }
   std::string get_string() { return get_string(get<std::uint32_t>()); }
+  /// Passes over the next `n` bytes; returns their offset.
+  std::size_t skip(std::size_t n) {
+    need(n);
+    at_ += n;
+    return at_ - n;
+  }
 
  private:
   void need(std::size_t n) const {
@@ -98,39 +112,41 @@ class Reader {
 };
 }  // namespace detail
 
-/// Writes `c` to `path` atomically (temporary file flushed to disk, then rename).
+/// Writes `c` to `path` atomically (temporary file flushed to disk, then rename). The payload is
+/// hashed and written where it is, not copied: it is most of the run's memory.
 inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
-  std::ostringstream body;
-  detail::put(body, checkpoint_format_version);
-  detail::put_string(body, version_string);
-  detail::put_string(body, c.model_name);
-  detail::put_string(body, c.scenario);
-  detail::put(body, c.step);
-  detail::put(body, c.lowest_mean_speed);
-  detail::put(body, c.wall_seconds);
-  detail::put(body, c.equilibrium_streak);
-  detail::put(body, static_cast<std::uint64_t>(c.payload.size()));
-  body.write(c.payload.data(), static_cast<std::streamsize>(c.payload.size()));
-  const std::string bytes = body.str();
-  std::ostringstream head;
-  head.write(detail::checkpoint_magic, detail::checkpoint_magic_size);
-  detail::put(head, detail::fnv1a(bytes));
-
-  io::write_file_atomically(path, head.str() + bytes, "checkpoint");
+  std::ostringstream fields;
+  detail::put(fields, checkpoint_format_version);
+  detail::put_string(fields, version_string);
+  detail::put_string(fields, c.model_name);
+  detail::put_string(fields, c.scenario);
+  detail::put(fields, c.step);
+  detail::put(fields, c.lowest_mean_speed);
+  detail::put(fields, c.wall_seconds);
+  detail::put(fields, c.equilibrium_streak);
+  detail::put(fields, static_cast<std::uint64_t>(c.payload.size()));
+  const std::string head = fields.str();
+  std::ostringstream hash;
+  detail::put(hash, detail::fnv1a(c.payload, detail::fnv1a(head)));
+  const std::string hash_bytes = hash.str();
+  io::write_file_atomically(path,
+                            {std::string_view(detail::checkpoint_magic, detail::checkpoint_magic_size), hash_bytes,
+                             head, c.payload},
+                            "checkpoint");
 }
 
 /// Reads and verifies a checkpoint. `expected_model`, when not empty, must equal the file's model.
 inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::string& expected_model = "") {
   std::ifstream is(path, std::ios::binary);
   if (!is) throw CheckpointError("cannot open checkpoint " + path.string());
-  const std::string bytes((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+  std::string bytes((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
   detail::Reader r(bytes, path);
   if (bytes.size() < detail::checkpoint_magic_size ||
       bytes.compare(0, detail::checkpoint_magic_size, detail::checkpoint_magic) != 0)
     throw CheckpointError(path.string() + " is not a dempack checkpoint (bad magic)");
   r.get_string(detail::checkpoint_magic_size);
   const auto hash = r.get<std::uint64_t>();
-  if (detail::fnv1a(bytes.substr(detail::checkpoint_magic_size + sizeof hash)) != hash)
+  if (detail::fnv1a(std::string_view(bytes).substr(detail::checkpoint_magic_size + sizeof hash)) != hash)
     throw CheckpointError("checkpoint " + path.string() + " is damaged or truncated (checksum mismatch): refusing to resume");
   const auto version = r.get<std::uint32_t>();
   if (version != checkpoint_format_version && version != 1)
@@ -152,7 +168,11 @@ inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::
   if (!expected_model.empty() && c.model_name != expected_model)
     throw CheckpointError("checkpoint " + path.string() + " was written by contact model '" + c.model_name +
                           "', not '" + expected_model + "': refusing to resume");
-  c.payload = r.get_string(static_cast<std::size_t>(size));
+  // The file's bytes become the payload, in place: no second copy of the state.
+  const std::size_t at = r.skip(static_cast<std::size_t>(size));
+  bytes.erase(0, at);
+  bytes.resize(static_cast<std::size_t>(size));
+  c.payload = std::move(bytes);
   return c;
 }
 

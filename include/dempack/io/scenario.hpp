@@ -661,9 +661,8 @@ inline Insertion initial_state(const Scenario& s) {
 inline TimeStepReport time_step_report(const Scenario& s, const Insertion& start) {
   const auto& r = start.particles.radius;
   const double r_min = r.empty() ? s.particles.min_radius() : *std::min_element(r.begin(), r.end());
-  TimeStepReport t = time_step_report(s.run.dt, r_min, s.material, start.box.extent().z(), s.run.gravity);
-  t.hooke = s.model.normal == "hooke";
-  return t;
+  return time_step_report(s.run.dt, r_min, s.material, start.box.extent().z(), s.run.gravity,
+                          s.model.normal == "hooke" ? NormalModelKind::hooke : NormalModelKind::hertz);
 }
 
 }  // namespace dempack

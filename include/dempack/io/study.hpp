@@ -119,6 +119,8 @@ struct Study {
   /// (docs/STOPPING.md) or at the paper's 0.2 s.
   void make_reduced();
 
+  /// `base` names a scenario file, not a preset (default | paper).
+  bool base_is_file() const { return base != "paper" && base != "default"; }
   /// The base scenario with the study's overrides (no axis applied).
   Scenario base_scenario() const;
   /// Every run of the grid in order, each scenario built and validated (InputError naming the
@@ -368,7 +370,7 @@ inline Study Study::parse_toml(std::string_view text, std::string_view source, c
     s.base = detail::study_string(*n, "base");
     // Made absolute: the study folder's study.toml (to_toml) is read again from other folders
     // (--merge of shards, a rerun from another working directory) and must name the same file.
-    if (s.base != "paper" && s.base != "default" && std::filesystem::path(s.base).is_relative())
+    if (s.base_is_file() && std::filesystem::path(s.base).is_relative())
       s.base = std::filesystem::absolute(dir / s.base).lexically_normal().string();
   }
   if (const toml::node* n = table.get("set")) s.set = detail::study_strings(*n, "set");

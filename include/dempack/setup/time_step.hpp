@@ -51,6 +51,10 @@ inline double hooke_collision_time(double mass_eff, double radius_eff, double yo
   return pi / (std::sqrt(kn / mass_eff) * std::sqrt(1.0 - beta * beta));
 }
 
+/// The normal law whose collisions the time step must resolve: Hooke's contact duration is checked
+/// besides the Rayleigh time (Hertz's shrinks with impact speed and is reported only).
+enum class NormalModelKind { hertz, hooke };
+
 struct TimeStepReport {
   double dt = 0;               ///< s
   double min_radius = 0;       ///< m, the particle the times are for
@@ -66,11 +70,12 @@ struct TimeStepReport {
 };
 
 /// The times of the smallest particle (radius min_radius, m) of `material` falling at most
-/// `fall_height` (m, the box height) under `gravity` (m/s^2, magnitude).
+/// `fall_height` (m, the box height) under `gravity` (m/s^2, magnitude), contacts under `law`.
 inline TimeStepReport time_step_report(double dt, double min_radius, const Material& material, double fall_height,
-                                       double gravity) {
+                                       double gravity, NormalModelKind law) {
   TimeStepReport t;
   t.dt = dt;
+  t.hooke = law == NormalModelKind::hooke;
   t.min_radius = min_radius;
   t.impact_speed = std::sqrt(2.0 * std::fmax(gravity, 0.0) * std::fmax(fall_height, 0.0));
   t.rayleigh_time = rayleigh_time(min_radius, material);

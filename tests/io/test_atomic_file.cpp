@@ -1,0 +1,43 @@
+// Atomic file replacement: the temporary's name, which `dempack pack --force` must recognise as
+// its own leftover, and a write that replaces the old contents without leaving the temporary.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <dempack/io/atomic_file.hpp>
+
+using namespace dempack::io;
+
+TEST_CASE("atomic_target_name: name.tmp and name.PID.tmp name their target, other names none") {
+  CHECK(atomic_target_name("summary.json.tmp") == "summary.json");
+  CHECK(atomic_target_name("scenario.toml.12345.tmp") == "scenario.toml");
+  CHECK(atomic_target_name("scenario.toml" + process_tmp_suffix()) == "scenario.toml");
+  CHECK(atomic_target_name("run.v2.tmp") == "run.v2");   // a non-numeric part stays in the name
+  CHECK(atomic_target_name("a..tmp") == "a.");           // an empty pid is no pid
+  CHECK(atomic_target_name(".tmp").empty());
+  CHECK(atomic_target_name("summary.json").empty());
+  CHECK(atomic_target_name("notes.tmpl").empty());
+  CHECK(process_tmp_suffix() == std::string(".").append(std::to_string(::getpid())).append(".tmp"));
+}
+
+TEST_CASE("write_file_atomically through a process's own temporary replaces the file and leaves none") {
+  const std::filesystem::path dir = "atomic_file_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "study.toml";
+  write_file_atomically(file, "old\n", "study", process_tmp_suffix());
+  write_file_atomically(file, "new contents\n", "study", process_tmp_suffix());
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str() == "new contents\n");
+  CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
+  CHECK_THROWS_WITH_AS(write_file_atomically(dir / "no" / "such" / "folder", "x", "summary"),
+                       doctest::Contains("cannot write summary"), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,93 @@
+// The checkpoint file, byte for byte as its header comment lays it out (io/checkpoint.hpp): what
+// a resumed run reads must be what was written, and the checksum must cover everything after
+// itself. The payload is written and read without copies, so its bytes are checked at the end of
+// the file, after the fields.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <dempack/io/checkpoint.hpp>
+#include <dempack/version.hpp>
+
+using namespace dempack;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+template <class T>
+T at(const std::string& bytes, std::size_t offset) {
+  T v;
+  std::memcpy(&v, bytes.data() + offset, sizeof v);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the payload, and reads back") {
+  Checkpoint c;
+  c.model_name = "hertz/history/none/cdt";
+  c.scenario = "name = \"ckpt\"\n";
+  c.step = 123456;
+  c.lowest_mean_speed = 2.5e-7;
+  c.wall_seconds = 42.25;
+  c.equilibrium_streak = 2;
+  c.payload = std::string("state\0bytes", 11) + std::string(100000, 'x');
+  const std::filesystem::path file = "checkpoint_layout.bin";
+  write_checkpoint(file, c);
+  const std::string bytes = slurp(file);
+  REQUIRE(bytes.size() > 13 + 8);
+  CHECK(bytes.compare(0, 13, "DEMPACK-CKPT\n") == 0);
+  // FNV-1a's steps, 64 bit, computed here from their definition, from the file's starting value
+  // (not the standard offset basis 14695981039346656037: checkpoint.hpp says why).
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t k = 21; k < bytes.size(); ++k) {
+    h ^= static_cast<unsigned char>(bytes[k]);
+    h *= 1099511628211ull;
+  }
+  CHECK(at<std::uint64_t>(bytes, 13) == h);
+  std::size_t o = 21;
+  CHECK(at<std::uint32_t>(bytes, o) == checkpoint_format_version);
+  o += 4;
+  for (const std::string& s : {std::string(version_string), c.model_name, c.scenario}) {
+    REQUIRE(at<std::uint32_t>(bytes, o) == s.size());
+    CHECK(bytes.compare(o + 4, s.size(), s) == 0);
+    o += 4 + s.size();
+  }
+  CHECK(at<std::uint64_t>(bytes, o) == c.step);
+  CHECK(at<double>(bytes, o + 8) == c.lowest_mean_speed);
+  CHECK(at<double>(bytes, o + 16) == c.wall_seconds);
+  CHECK(at<std::uint64_t>(bytes, o + 24) == c.equilibrium_streak);
+  CHECK(at<std::uint64_t>(bytes, o + 32) == c.payload.size());
+  CHECK(bytes.size() == o + 40 + c.payload.size());
+  CHECK(bytes.compare(o + 40, c.payload.size(), c.payload) == 0);
+
+  const Checkpoint back = read_checkpoint(file, c.model_name);
+  CHECK(back.dempack_version == version_string);
+  CHECK(back.model_name == c.model_name);
+  CHECK(back.scenario == c.scenario);
+  CHECK(back.step == c.step);
+  CHECK(back.lowest_mean_speed == c.lowest_mean_speed);
+  CHECK(back.wall_seconds == c.wall_seconds);
+  CHECK(back.equilibrium_streak == c.equilibrium_streak);
+  CHECK(back.payload == c.payload);
+  CHECK(!std::filesystem::exists("checkpoint_layout.bin.tmp"));
+
+  // One byte of the payload changed: the checksum no longer matches.
+  std::string damaged = bytes;
+  damaged[damaged.size() - 5] = 'y';
+  std::ofstream(file, std::ios::binary) << damaged;
+  CHECK_THROWS_WITH_AS(read_checkpoint(file), doctest::Contains("checksum mismatch"), CheckpointError);
+  // Cut short inside the payload: refused too.
+  std::ofstream(file, std::ios::binary) << bytes.substr(0, bytes.size() - 1);
+  CHECK_THROWS_AS(read_checkpoint(file), CheckpointError);
+  std::filesystem::remove(file);
+}
