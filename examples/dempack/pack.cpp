@@ -368,8 +368,10 @@ class PackRun {
 
   void resume() {
     Checkpoint c = read_checkpoint(dir_ / checkpoint_file, Model::name());
-    std::istringstream is(std::move(c.payload));
-    sim_.read_state(is);
+    {
+      std::istringstream is(std::move(c.payload));   // freed once the state is read
+      sim_.read_state(is);
+    }
     if (sim_.step_count() != c.step)
       throw CheckpointError("checkpoint header says step " + std::to_string(c.step) + ", its state step " +
                             std::to_string(sim_.step_count()) + ": damaged, refusing to resume");

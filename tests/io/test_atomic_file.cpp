@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -22,7 +23,14 @@ TEST_CASE("atomic_target_name: name.tmp and name.PID.tmp name their target, othe
   CHECK(atomic_target_name(".tmp").empty());
   CHECK(atomic_target_name("summary.json").empty());
   CHECK(atomic_target_name("notes.tmpl").empty());
-  CHECK(process_tmp_suffix() == std::string(".").append(std::to_string(::getpid())).append(".tmp"));
+  // ".<digits>.tmp", the digits this process's id.
+  const std::string suffix = process_tmp_suffix();
+  REQUIRE(suffix.size() > 5);
+  CHECK(suffix.front() == '.');
+  CHECK(suffix.compare(suffix.size() - 4, 4, ".tmp") == 0);
+  const std::string digits = suffix.substr(1, suffix.size() - 5);
+  CHECK(digits.find_first_not_of("0123456789") == std::string::npos);
+  CHECK(std::stol(digits) == static_cast<long>(::getpid()));
 }
 
 TEST_CASE("write_file_atomically through a process's own temporary replaces the file and leaves none") {
@@ -39,5 +47,10 @@ TEST_CASE("write_file_atomically through a process's own temporary replaces the 
   CHECK(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
   CHECK_THROWS_WITH_AS(write_file_atomically(dir / "no" / "such" / "folder", "x", "summary"),
                        doctest::Contains("cannot write summary"), std::runtime_error);
+  // A rename that fails (the target is a non-empty folder) leaves no temporary behind.
+  std::filesystem::create_directories(dir / "taken" / "inside");
+  CHECK_THROWS_WITH_AS(write_file_atomically(dir / "taken", "x", "summary"), doctest::Contains("renaming summary"),
+                       std::runtime_error);
+  CHECK(!std::filesystem::exists(dir / "taken.tmp"));
   std::filesystem::remove_all(dir);
 }

@@ -86,8 +86,19 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
   damaged[damaged.size() - 5] = 'y';
   std::ofstream(file, std::ios::binary) << damaged;
   CHECK_THROWS_WITH_AS(read_checkpoint(file), doctest::Contains("checksum mismatch"), CheckpointError);
-  // Cut short inside the payload: refused too.
-  std::ofstream(file, std::ios::binary) << bytes.substr(0, bytes.size() - 1);
-  CHECK_THROWS_AS(read_checkpoint(file), CheckpointError);
+  // Cut short inside the payload: refused by the checksum; and with a checksum made to match,
+  // by the payload length, which then runs past the end.
+  const std::string cut = bytes.substr(0, bytes.size() - 1);
+  std::ofstream(file, std::ios::binary) << cut;
+  CHECK_THROWS_WITH_AS(read_checkpoint(file), doctest::Contains("checksum mismatch"), CheckpointError);
+  std::string resealed = cut;
+  std::uint64_t h2 = 1469598103934665603ull;
+  for (std::size_t k = 21; k < resealed.size(); ++k) {
+    h2 ^= static_cast<unsigned char>(resealed[k]);
+    h2 *= 1099511628211ull;
+  }
+  std::memcpy(resealed.data() + 13, &h2, sizeof h2);
+  std::ofstream(file, std::ios::binary) << resealed;
+  CHECK_THROWS_WITH_AS(read_checkpoint(file), doctest::Contains("truncated"), CheckpointError);
   std::filesystem::remove(file);
 }

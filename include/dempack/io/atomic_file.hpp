@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 #include <unistd.h>
 
@@ -46,9 +47,16 @@ inline void write_file_atomically(const std::filesystem::path& path, std::initia
   bool ok = true;
   for (std::string_view p : pieces) ok = ok && std::fwrite(p.data(), 1, p.size(), f) == p.size();
   ok = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  std::fclose(f);
-  if (!ok) throw std::runtime_error("writing " + std::string(what) + " " + tmp.string() + " failed (disk full?)");
-  std::filesystem::rename(tmp, path);
+  ok = std::fclose(f) == 0 && ok;
+  // A failed write leaves no temporary behind: on a full disk a partial checkpoint is most of it.
+  std::error_code ec;
+  if (ok) std::filesystem::rename(tmp, path, ec);
+  if (!ok || ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw std::runtime_error((ok ? "renaming " : "writing ") + std::string(what) + " " + tmp.string() + " failed" +
+                             (ok ? ": " + ec.message() : std::string(" (disk full?)")));
+  }
 }
 
 /// Writes `bytes` to `path` atomically.

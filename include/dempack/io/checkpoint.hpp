@@ -18,11 +18,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <utility>
 
 #include <dempack/io/atomic_file.hpp>
@@ -139,7 +139,14 @@ inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint
 inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::string& expected_model = "") {
   std::ifstream is(path, std::ios::binary);
   if (!is) throw CheckpointError("cannot open checkpoint " + path.string());
-  std::string bytes((std::istreambuf_iterator<char>(is)), std::istreambuf_iterator<char>());
+  // Read at once into a string of the file's size: grown as it is read, it would hold up to twice
+  // the state.
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  if (ec) throw CheckpointError("cannot read checkpoint " + path.string() + ": " + ec.message());
+  std::string bytes(static_cast<std::size_t>(file_size), '\0');
+  if (!is.read(bytes.data(), static_cast<std::streamsize>(bytes.size())) || is.peek() != std::ifstream::traits_type::eof())
+    throw CheckpointError("cannot read checkpoint " + path.string() + " (changed while read?)");
   detail::Reader r(bytes, path);
   if (bytes.size() < detail::checkpoint_magic_size ||
       bytes.compare(0, detail::checkpoint_magic_size, detail::checkpoint_magic) != 0)
