@@ -352,7 +352,9 @@ class PackRun {
     for (const auto& e : fs::directory_iterator(dir_)) {
       const std::string name = e.path().filename().string();
       // Not the lock this process holds: a new file in its place would be a second, free lock.
-      if (written_by_pack(name) && name != folder_lock_file) old.push_back(e.path());
+      // Not scenario.toml, replaced atomically below: a second pack started on this folder (a
+      // second study's) reads it before it finds the lock held, and must not find it gone.
+      if (written_by_pack(name) && name != folder_lock_file && name != "scenario.toml") old.push_back(e.path());
     }
     // summary.json first: a kill while clearing must not leave a folder that reads as finished.
     std::stable_partition(old.begin(), old.end(), [](const fs::path& f) { return f.filename() == "summary.json"; });

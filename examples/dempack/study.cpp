@@ -480,7 +480,9 @@ class Runner {
         // The run's whole wall time, as for the runs finished before this session: a resumed run
         // took more than this session's part of it, and the estimate would otherwise be too low.
         finished_seconds_ += std::isfinite(record->wall_seconds) ? record->wall_seconds : seconds;
-      } else if (in_use) {   // another process took the folder between our look and the run's lock
+      } else if (in_use || (!ok && held_elsewhere(folder))) {
+        // Another process took the folder between our look and the run's lock; or, starting there,
+        // changed it under our run before that found the lock held: the run is that process's.
         note_busy(*c.run);
       } else if (!interrupted() || !unreadable.empty()) {
         ++failed_;
