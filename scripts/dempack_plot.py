@@ -221,7 +221,10 @@ def plot_rdf_run(d: Path, out: Path, title: str, written: list[Path]) -> None:
     if t is None:
         return
     fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
-    ax.plot(t.numbers("r_over_d"), t.numbers("g"), lw=1.2, label="g(r)")
+    ax.plot(t.numbers("r_over_d"), t.numbers("g"), lw=1.2, label="g(r), over the bed (floor to surface)")
+    if "g_centres" in t.columns:  # written since 2026-12-21: over the region the centres reach (rdf.hpp)
+        ax.plot(t.numbers("r_over_d"), t.numbers("g_centres", optional=True), lw=1.0, ls=":",
+                label="g(r), over the region the centres reach")
     ax.axhline(1.0, color="grey", lw=0.8, ls="--", label="g = 1")
     ax.set_xlabel("r / d (d: mean diameter)")
     ax.set_ylabel("radial distribution function g(r) (-)")
@@ -533,8 +536,8 @@ def present(s: Study, t: Table | None, axis: str, **fixed: str) -> list[str]:
     return [lab for lab in s.axis(axis).labels if lab in seen]
 
 
-def cell_values(s: Study, quantity: str) -> dict[tuple[str, ...], tuple[float, float, float]]:
-    """(axis labels in axes order) -> (mean, ci95_half, paper) for one quantity."""
+def cell_values(s: Study, quantity: str) -> dict[tuple[str, ...], tuple[float, float, float, float]]:
+    """(axis labels in axes order) -> (mean, ci95_half, paper, replicates behind it) for one quantity."""
     out = {}
     t = s.cells
     for line, r in enumerate(t.rows, start=2):
@@ -542,7 +545,7 @@ def cell_values(s: Study, quantity: str) -> dict[tuple[str, ...], tuple[float, f
             continue
         key = tuple(r[a].strip() for a in s.axis_names)
         out[key] = (t.number(r, "mean", line, True), t.number(r, "ci95_half", line, True),
-                    t.number(r, "paper", line, True))
+                    t.number(r, "paper", line, True), t.number(r, "replicates", line))
     return out
 
 
@@ -551,18 +554,32 @@ def radius_um(s: Study, label: str) -> float:
     return a.numeric.get(label, float(label) if label.replace(".", "", 1).isdigit() else math.nan)
 
 
-def draw_series(ax, x: np.ndarray, mean: np.ndarray, ci: np.ndarray, paper: np.ndarray, color, marker: str,
-                ls: str, label: str) -> None:
-    """Our values as filled markers with CI bars; the paper's as open markers of the same colour."""
+def draw_series(ax, x: np.ndarray, mean: np.ndarray, ci: np.ndarray, paper: np.ndarray, n: np.ndarray, color,
+                marker: str, ls: str, label: str, replicated: bool) -> None:
+    """Our values as filled markers with CI bars; the paper's as open markers of the same colour. Where
+    the study has replicates (`replicated`), a cell of one seed, which has no CI, is a white-filled
+    marker, so that it does not pass for a cell whose CI is too small to see."""
     yerr = None if np.all(np.isnan(ci)) else np.where(np.isnan(ci), 0.0, ci)
     ax.errorbar(x, mean, yerr=yerr, color=color, marker=marker, ms=4, ls=ls, lw=1.2, capsize=2.5, label=label)
+    one = n == 1
+    if replicated and np.any(one):
+        ax.plot(x[one], mean[one], ls="none", marker=marker, ms=4, mfc="white", mec=color, mew=1.0, zorder=3)
     if not np.all(np.isnan(paper)):
         ax.plot(x, paper, ls="none", marker=marker, ms=7, mfc="none", mec=color, mew=1.2)
 
 
-def paper_marker_legend(ax) -> None:
-    """Adds one legend entry explaining the open markers."""
+def paper_marker_legend(ax, single_seed_cells: bool = False) -> None:
+    """Adds the legend entries explaining the open markers (and the white-filled ones, where drawn)."""
     ax.plot([], [], ls="none", marker="o", ms=7, mfc="none", mec="black", label="open markers: paper (Tables 2-7)")
+    if single_seed_cells:
+        ax.plot([], [], ls="none", marker="o", ms=4, mfc="white", mec="black", label="white: one seed, no CI")
+
+
+def replicated_with_single_seeds(vals: dict) -> tuple[bool, bool]:
+    """(the study has replicates, some of its cells have one seed only)."""
+    counts = [v[3] for v in vals.values() if not math.isnan(v[3])]
+    replicated = bool(counts) and max(counts) > 1
+    return replicated, replicated and min(counts) == 1
 
 
 def plot_quantity_paper(s: Study, quantity: str, stem: str, written: list[Path]) -> None:
@@ -570,6 +587,7 @@ def plot_quantity_paper(s: Study, quantity: str, stem: str, written: list[Path])
     vals = cell_values(s, quantity)
     if not vals:
         return
+    replicated, single_seeds = replicated_with_single_seeds(vals)
     rad, dist, mod, coh = (s.axis(n) for n in ("radius", "distribution", "model", "cohesion"))
     models = [m for m in mod.labels if any(k[s.axis_names.index("model")] == m for k in vals)]
     fig, axs = plt.subplots(1, len(models), figsize=(5.2 * len(models) + 1.8, 4.2), squeeze=False,
@@ -584,12 +602,12 @@ def plot_quantity_paper(s: Study, quantity: str, stem: str, written: list[Path])
             if not any(k in vals for _, k in keys):
                 continue
             # A missing cell stays a gap in the line rather than being bridged.
-            pts = [(radius_um(s, r), *vals.get(k, (math.nan,) * 3)) for r, k in keys]
-            x, mean, ci, paper = (np.array(c) for c in zip(*pts))
-            draw_series(ax, x + (j - (len(combos) - 1) / 2) * shift, mean, ci, paper,
+            pts = [(radius_um(s, r), *vals.get(k, (math.nan,) * 4)) for r, k in keys]
+            x, mean, ci, paper, n = (np.array(c) for c in zip(*pts))
+            draw_series(ax, x + (j - (len(combos) - 1) / 2) * shift, mean, ci, paper, n,
                         f"C{dist.labels.index(dd)}", MARKERS[coh.labels.index(cc) % len(MARKERS)],
                         COHESION_STYLES[coh.labels.index(cc) % len(COHESION_STYLES)],
-                        f"{s.shown('distribution', dd)}, {s.shown('cohesion', cc)}")
+                        f"{s.shown('distribution', dd)}, {s.shown('cohesion', cc)}", replicated)
         ax.set_title(f"{panel_letter(p)} {s.shown('model', m)}", loc="left")
         ax.set_xlabel("particle radius (um)")
         ticks = sorted({radius_um(s, r) for r in rad.labels})
@@ -598,7 +616,7 @@ def plot_quantity_paper(s: Study, quantity: str, stem: str, written: list[Path])
         pad = 0.06 * (ticks[-1] - ticks[0]) if len(ticks) > 1 else 1.0
         ax.set_xlim(ticks[0] - pad, ticks[-1] + pad)
     axs[0][0].set_ylabel(quantity_label(quantity))
-    paper_marker_legend(axs[0][-1])
+    paper_marker_legend(axs[0][-1], single_seeds)
     # One legend for all panels: a line missing from the last panel still gets its entry.
     entries = {}
     for ax in axs[0]:
@@ -772,6 +790,7 @@ def plot_quantity_generic(s: Study, quantity: str, written: list[Path]) -> None:
     vals = cell_values(s, quantity)
     if not vals:
         return
+    replicated, single_seeds = replicated_with_single_seeds(vals)
     xi = next((i for i, a in enumerate(s.axes) if a.is_numeric), 0)
     xa = s.axes[xi]
     others = [i for i in range(len(s.axes)) if i != xi]
@@ -788,9 +807,9 @@ def plot_quantity_generic(s: Study, quantity: str, written: list[Path]) -> None:
                 key[i] = v
             if tuple(key) in vals:
                 pts.append((xpos[lab], *vals[tuple(key)]))
-        x, mean, ci, paper = (np.array(c) for c in zip(*pts))
+        x, mean, ci, paper, n = (np.array(c) for c in zip(*pts))
         label = ", ".join(f"{s.axes[i].name}={v}" for i, v in zip(others, combo)) or quantity
-        draw_series(ax, x, mean, ci, paper, f"C{j % 10}", MARKERS[j % len(MARKERS)], "-", label)
+        draw_series(ax, x, mean, ci, paper, n, f"C{j % 10}", MARKERS[j % len(MARKERS)], "-", label, replicated)
     xs = np.array(list(xpos.values()))
     if xa.is_numeric and np.all(xs > 0) and xs.max() / xs.min() > 30:
         ax.set_xscale("log")
@@ -799,7 +818,9 @@ def plot_quantity_generic(s: Study, quantity: str, written: list[Path]) -> None:
     ax.set_xlabel(xa.name)
     ax.set_ylabel(quantity_label(quantity))
     if any(not math.isnan(v[2]) for v in vals.values()):
-        paper_marker_legend(ax)
+        paper_marker_legend(ax, single_seeds)
+    elif single_seeds:
+        ax.plot([], [], ls="none", marker="o", ms=4, mfc="white", mec="black", label="white: one seed, no CI")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
     header(fig, f"{quantity_label(quantity)} against {xa.name}", s.caption(), s.note)
     save(fig, s.dir / "figures", f"quantity_{quantity}", written)

@@ -2,6 +2,7 @@
 // from a text file or a LIGGGHTS dump (io/packing_reader.hpp). Writes the same outputs as a packing
 // run (summary.json with the "analysis" object, plus the CSV tables) into --out, prints a short
 // summary on stderr and the path of summary.json on stdout.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,9 +68,20 @@ void print_summary(std::ostream& os, const io::PackingSource& src, const analysi
      << " (" << c.pairs_only.rattlers << " rattlers)\n";
   os << "  porosity: bed " << fixed(p.bed.porosity, 4) << " (h_bed = " << fixed(p.bed.height / d, 2)
      << " d), top " << fixed(p.bed.top_porosity, 4) << ", bulk " << fixed(p.bulk.porosity, 4);
-  if (p.bulk.shrunk) os << " (margin shrunk: bed thinner than " << fixed(4 * a.options.margin_diameters, 1) << " d)";
+  if (p.bulk.shrunk) {
+    // The floor margin shrinks for a thin bed, the side margins for a narrow box (porosity.hpp).
+    const bool thin = p.bulk.margin_floor < p.bulk.margin_requested;
+    const bool narrow = std::min(p.bulk.margin_side_x, p.bulk.margin_side_y) < p.bulk.margin_requested;
+    os << " (margin shrunk: " << (thin && narrow ? "bed thinner and box narrower" : thin ? "bed thinner" : "box narrower")
+       << " than "
+       << fixed(4 * a.options.margin_diameters, 1) << " d)";
+  }
   os << "\n";
-  os << "  rdf: first peak at r/d = " << fixed(analysis::peak_position(a.rdf, 0.5 * d, 1.5 * d) / d, 3) << "\n";
+  os << "  rdf: first peak at r/d = " << fixed(analysis::peak_position(a.rdf, 0.5 * d, 1.5 * d) / d, 3);
+  if (a.rdf_centres.size() > 0)
+    os << " (" << fixed(analysis::peak_position(a.rdf_centres, 0.5 * d, 1.5 * d) / d, 3)
+       << " over the region the centres reach)";
+  os << "\n";
   if (a.forces.has_contacts)
     os << "  forces: mean |F_n| " << sci(analysis::stats_of(a.forces.pair.normal).mean) << " N over "
        << a.forces.pair.normal.size() << " particle contacts, " << sci(analysis::stats_of(a.forces.wall.normal).mean)

@@ -45,6 +45,51 @@ TEST_CASE("rdf: uniform random points give g = 1 within 5% beyond one bin width,
   CHECK(rdf.g_ideal[1] < rdf.g[1]);
 }
 
+TEST_CASE("rdf: centres kept a radius from the walls read g > 1 over the box, and g = 1 over the region they reach") {
+  // Spheres of radius 0.05 in the unit box: their centres lie in [0.05, 0.95]^3, which is 0.729 of
+  // the box. g over the box reads the layer they cannot enter as if it were empty by chance: its
+  // expectation is |D| / |D'| = 1.372 as r -> 0 (less as shells grow and are clipped). Over D' it is 1.
+  constexpr double radius = 0.05;
+  analysis::Packing p = random_points(6000, radius, 31);
+  for (auto& x : p.position) x = Vec3::Constant(radius) + (1 - 2 * radius) * x;
+  const Box reach = analysis::centre_region(p.box, radius);
+  // centre_region lowers the top by a radius too, as below a bed surface: here the box's top is a
+  // radius above the highest centres, as a bed's surface is.
+  CHECK(reach.lo.x() == doctest::Approx(radius));
+  CHECK(reach.hi.y() == doctest::Approx(1 - radius));
+  CHECK(reach.hi.z() == doctest::Approx(1 - radius));
+  const auto over_box = analysis::radial_distribution(p, p.box, 0.5, 0.02);
+  const auto over_reach = analysis::radial_distribution(p, reach, 0.5, 0.02);
+  CHECK(over_reach.particles == 6000);
+  // Counting noise: >= 1500 pairs per bin from the second on (<= 2.6%); 6% is > 2 sigma and far
+  // below the box's bias at small r (> 20% at r = 0.03, from the expectation above).
+  for (std::size_t k = 1; k < over_reach.size(); ++k) {
+    CAPTURE(over_reach.r_mid(k));
+    CHECK(std::abs(over_reach.g[k] - 1.0) < 0.06);
+  }
+  CHECK(over_box.g[1] > 1.2);
+  CHECK(over_box.g[1] < 1.45);
+  CHECK(over_box.g[1] > over_box.g[over_box.size() - 1]);   // the bias falls as the shells grow
+}
+
+TEST_CASE("rdf through analyze: g_centres beside g, over the region the smallest radius less 1% in from the walls") {
+  analysis::Packing p = random_points(3000, 0.02, 17);
+  for (auto& x : p.position) x = Vec3::Constant(0.02) + 0.96 * x;
+  analysis::AnalysisOptions o;
+  o.rdf_max_diameters = 5;
+  o.rdf_bin_diameters = 0.5;
+  const auto a = analysis::analyze(p, o);
+  REQUIRE(a.rdf_centres.size() == a.rdf.size());
+  CHECK(a.rdf_centres.domain.lo.x() == doctest::Approx(0.0198));
+  CHECK(a.rdf_centres.domain.hi.x() == doctest::Approx(0.9802));
+  CHECK(a.rdf_centres.domain.hi.z() == doctest::Approx(a.rdf.domain.hi.z() - 0.0198));
+  CHECK(a.rdf_centres.particles <= a.rdf.particles);
+  // A sphere pressed 1e-4 of its radius into the floor or a side wall has its centre in the region:
+  // D' holds the wall layers.
+  CHECK(0.02 * (1 - 1e-4) > a.rdf_centres.domain.lo.z());
+  CHECK(1 - 0.02 * (1 - 1e-4) < a.rdf_centres.domain.hi.y());
+}
+
 TEST_CASE("rdf: the number of pairs is exact and independent of the bins") {
   // The histogram holds every pair closer than r_max once: compare with brute force.
   const analysis::Packing p = random_points(500, 0.01, 7);

@@ -43,7 +43,7 @@ TEST_CASE("report: analyze_and_write writes the tables and returns the analysis 
     CHECK(std::filesystem::exists(dir / f));
   }
   const std::string rdf = slurp(dir / "rdf.csv");
-  CHECK(rdf.rfind("r_lo_m,r_hi_m,r_mid_m,r_over_d,g,g_ideal,pairs\n", 0) == 0);
+  CHECK(rdf.rfind("r_lo_m,r_hi_m,r_mid_m,r_over_d,g,g_ideal,pairs,g_centres\n", 0) == 0);
   CHECK(lines(rdf) == 1 + 250);   // 5 d in bins of 0.02 d
   CHECK(lines(slurp(dir / "particles.csv")) == 1 + p.size());
   CHECK(lines(slurp(dir / "force_distribution_pair.csv")) == 1 + o.force_bins);

@@ -234,6 +234,7 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   CHECK(phi > 0.2);
   CHECK(phi < 0.95);
   CHECK(t2[0].at("porosity_cohesion_monosized_paper") == "0.615");
+  CHECK(t2[0].at("porosity_cohesion_monosized_n") == "1");   // the replicates behind the cell (K = 1)
   CHECK(std::stod(t2[1].at("coordination_number_cohesion_gaussian")) >= 0);
   // Both readings of Table 6 stand beside the paper's same printed value (75 um monosized, Hertz,
   // cohesion: 1.91e-7 N).

@@ -82,6 +82,15 @@ TEST_CASE("estimate: replicates equal to rounding have a zero interval, and no d
         doctest::Approx(0.5 / (4.302652730 * 0.1 / std::sqrt(3.0))));   // (mean - paper) / half-width
 }
 
+TEST_CASE("differences in CIs: two significant digits below 10, whole numbers from 10 up") {
+  using dempack::study::detail::ci_units;
+  CHECK(ci_units(-0.537) == "-0.54");
+  CHECK(ci_units(9.94) == "9.9");
+  CHECK(ci_units(-10.3) == "-10");
+  CHECK(ci_units(-240.4) == "-240");
+  CHECK(ci_units(73012.0) == "73012");
+}
+
 TEST_CASE("the report names the finished runs analysed by an older dempack") {
   const auto runs = Study::paper_grid().runs();
   std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());

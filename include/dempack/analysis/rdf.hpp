@@ -20,6 +20,19 @@
 // D is the box with its top lowered to the bed surface h_bed (porosity.hpp): the box above a
 // settled bed is empty and would halve rho. So g -> 1 means "the mean density of the bed",
 // with the wall layers included in the mean.
+//
+// That D holds a layer, a radius r wide along the side walls and the floor, where no centre can
+// be; rho and the clipped shells count it as if centres could. So even structureless centres (a
+// uniform set in the region they can reach) read g > 1 at small r, by up to |D| / |D'|, falling
+// towards 1 as the shells grow: 1.37 at r -> 0 and 1.10 at r = 0.49 for spheres of r = 0.05 in a
+// unit box; in a bed 2.6 d deep (the paper's at 75 um) about 1.25 at r = d, in one 4.9 d deep 1.16.
+// The heights of the peaks carry this slowly varying factor, by an amount that depends on the bed's
+// depth in diameters. centre_region() gives the region D' the centres reach; the same estimator over
+// D' (the centres in it, their shells clipped to it) is 1 for structureless centres and is reported
+// beside g as g_centres (analysis/report.hpp). D' is inset by the smallest radius less 1% (settled
+// overlaps are about 1e-4 d), so that every centre of a sphere resting on a wall is in it; with
+// several sizes, the layers that only the larger spheres cannot enter stay in D' in part. g over D
+// stays the study's curve, so that the records of a study analysed before D' existed stay comparable.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -109,6 +122,22 @@ inline RadialDistribution radial_distribution(const Packing& p, const Box& domai
   }
   return out;
 }
+
+/// The region D' that sphere centres can reach in `domain`: `inset` (m) in from its side walls and
+/// floor, and as far below its top (the bed surface, where the top layer's centres lie about a radius
+/// down). Its top equals its bottom where the bed is thinner than two insets.
+inline Box centre_region(const Box& domain, double inset) {
+  Box b = domain;
+  b.lo.array() += inset;
+  b.hi.x() -= inset;
+  b.hi.y() -= inset;
+  b.hi.z() = std::max(b.lo.z(), b.hi.z() - inset);
+  return b;
+}
+
+/// The inset of centre_region() for a bed whose smallest sphere has `min_radius` (m): 1% less, so
+/// that the centres of spheres pressed a little into a wall are inside.
+inline double centre_region_inset(double min_radius) { return 0.99 * min_radius; }
 
 /// The position (bin centre, m) of the largest g within [r_from, r_to]; NaN when no bin has g.
 inline double peak_position(const RadialDistribution& rdf, double r_from, double r_to) {

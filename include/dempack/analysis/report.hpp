@@ -5,7 +5,8 @@
 // Files written (lengths in m, forces in N; d = the mean diameter):
 //   coordination_distribution.csv  Z, particles and fraction with Z pair contacts / with walls
 //   solid_fraction_profile.csv     z bins: phi (exact slab) and phi_smoothed (one-d window)
-//   rdf.csv                        r bins: r / d, g (exact shell-box correction), g_ideal, pairs
+//   rdf.csv                        r bins: r / d, g (exact shell-box correction), g_ideal, pairs,
+//                                  g_centres (the same estimator over the region centres reach)
 //   particles.csv                  per particle: id, x, y, z, r, Z pairs, Z walls, |net force|
 //   force_distribution_pair.csv    histogram of |F_n| over particle-particle contacts  } only when the
 //   force_distribution_wall.csv    histogram of |F_n| over particle-wall contacts      } packing has
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -70,6 +72,7 @@ struct AnalysisResult {
   Coordination coordination;
   Porosity porosity;
   RadialDistribution rdf;
+  RadialDistribution rdf_centres;   ///< over centre_region(rdf.domain, its inset); empty where the bed is too thin for one
   ForceStatistics forces;
 };
 
@@ -91,6 +94,9 @@ inline AnalysisResult analyze(const Packing& p, const AnalysisOptions& o) {
   Box domain = p.box;
   domain.hi.z() = std::max(a.porosity.bed.surface_z, p.box.lo.z() + o.profile_bin_diameters * d);
   a.rdf = radial_distribution(p, domain, o.rdf_max_diameters * d, o.rdf_bin_diameters * d);
+  if (const Box reach = centre_region(domain, centre_region_inset(0.5 * a.min_diameter));
+      (reach.extent().array() > 0).all())
+    a.rdf_centres = radial_distribution(p, reach, o.rdf_max_diameters * d, o.rdf_bin_diameters * d);
   a.forces = force_statistics(p);
   return a;
 }
@@ -183,7 +189,9 @@ inline json::Value to_json(const AnalysisResult& a, const Packing& p, const std:
                  {"mean_with_walls", c.with_walls.all},
                  {"mean_with_walls_without_rattlers", c.with_walls.without_rattlers},
                  {"rattlers_with_walls", c.with_walls.rattlers},
-                 {"max", c.with_walls.distribution.size() - 1},
+                 {"max", c.with_walls.distribution.size() - 1},   // with walls, as written since the first format
+                 {"max_with_walls", c.with_walls.distribution.size() - 1},
+                 {"max_pairs", c.pairs_only.distribution.size() - 1},   // the largest of what "mean" averages
                  {"distribution_csv", "coordination_distribution.csv"}});
 
   const Porosity& por = a.porosity;
@@ -219,14 +227,24 @@ inline json::Value to_json(const AnalysisResult& a, const Packing& p, const std:
                  {"smoothing_window_m", por.profile.window}});
 
   const RadialDistribution& r = a.rdf;
-  out.set("rdf", Object{{"csv", "rdf.csv"},
-                        {"r_max_m", static_cast<double>(r.size()) * r.bin_width},
-                        {"bin_m", r.bin_width},
-                        {"normalisation", "exact shell-box volume correction, every particle a reference"},
-                        {"domain", detail::box_json(r.domain)},
-                        {"particles", r.particles},
-                        {"number_density_per_m3", r.number_density},
-                        {"first_peak_r_over_d", peak_position(r, 0.5 * d, 1.5 * d) / d}});
+  Value rdf = Object{{"csv", "rdf.csv"},
+                     {"r_max_m", static_cast<double>(r.size()) * r.bin_width},
+                     {"bin_m", r.bin_width},
+                     {"normalisation", "exact shell-box volume correction, every particle a reference"},
+                     {"domain", detail::box_json(r.domain)},
+                     {"particles", r.particles},
+                     {"number_density_per_m3", r.number_density},
+                     {"first_peak_r_over_d", peak_position(r, 0.5 * d, 1.5 * d) / d}};
+  if (const RadialDistribution& c = a.rdf_centres; c.size() > 0)
+    rdf.set("centres", Object{{"csv_column", "g_centres"},
+                              {"normalisation", "the same, over the region the centres reach: the smallest "
+                                                "radius less 1% in from the side walls and floor and below the bed "
+                                                "surface (rdf.hpp)"},
+                              {"domain", detail::box_json(c.domain)},
+                              {"particles", c.particles},
+                              {"number_density_per_m3", c.number_density},
+                              {"first_peak_r_over_d", peak_position(c, 0.5 * d, 1.5 * d) / d}});
+  out.set("rdf", std::move(rdf));
 
   const ForceStatistics& f = a.forces;
   Value forces = Object{{"contact_records", f.has_contacts}, {"net_forces", f.has_net}};
@@ -288,9 +306,11 @@ inline std::vector<std::string> write_tables(const AnalysisResult& a, const Pack
   }
   {
     const RadialDistribution& r = a.rdf;
-    auto f = open("rdf.csv", "r_lo_m,r_hi_m,r_mid_m,r_over_d,g,g_ideal,pairs");
+    const RadialDistribution& c = a.rdf_centres;   // the same bins, or none
+    auto f = open("rdf.csv", "r_lo_m,r_hi_m,r_mid_m,r_over_d,g,g_ideal,pairs,g_centres");
     for (std::size_t k = 0; k < r.size(); ++k)
-      f.row(r.r_lo(k), r.r_hi(k), r.r_mid(k), r.r_mid(k) / d, r.g[k], r.g_ideal[k], r.pairs[k]);
+      f.row(r.r_lo(k), r.r_hi(k), r.r_mid(k), r.r_mid(k) / d, r.g[k], r.g_ideal[k], r.pairs[k],
+            k < c.size() ? c.g[k] : std::numeric_limits<double>::quiet_NaN());
   }
   if (a.options.write_particles) {
     auto f = open("particles.csv", "id,x_m,y_m,z_m,radius_m,z_pairs,z_walls,net_contact_force_N");

@@ -423,6 +423,15 @@ inline void write_curves(const Study& s, const std::vector<StudyRun>& runs,
   }
 }
 
+/// A difference in CI half-widths: two significant digits, and whole numbers from 10 up (a
+/// difference of 240 half-widths reads "-240", not "-2.4e+02").
+inline std::string ci_units(double d) {
+  if (!(std::fabs(d) >= 10)) return short_num(d, 2);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f", d);
+  return buf;
+}
+
 /// A Markdown cell: dempack's value with its CI, the paper's, and their difference in CIs; a cell
 /// with fewer than `replicates` values says how many it has (its t factor is larger).
 /// `empty`: what a cell without a value says (no run finished, none defined, none measured).
@@ -434,7 +443,7 @@ inline std::string md_cell(const Estimate& e, double paper, int digits, std::siz
     s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
   if (!std::isnan(paper)) {
     s += " (paper " + short_num(paper, digits);
-    if (const double d = diff_over_ci(e, paper); !std::isnan(d)) s += "; " + short_num(d, 2) + " CI";
+    if (const double d = diff_over_ci(e, paper); !std::isnan(d)) s += "; " + ci_units(d) + " CI";
     s += ")";
   }
   return s;
@@ -558,7 +567,7 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
       for (const auto& d : pa.distribution->values) {
         md << " " << q << (two_conditions ? ", " + cond : "") << ", " << d.label << " |";
         const std::string col = q + "_" + cond + "_" + d.label;
-        csv_header += "," + col + "," + col + "_ci95_half," + col + "_paper," + col + "_diff_over_ci";
+        csv_header += "," + col + "," + col + "_ci95_half," + col + "_paper," + col + "_diff_over_ci," + col + "_n";
       }
     md << "\n|---|\n";   // fix_separators gives it one cell per column
     CsvOut csv(dir / csv_name, csv_header);
@@ -583,7 +592,8 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
                                          : c                        ? "n/a (not measured in its runs)"
                                                                     : "no finished run";
           line.append(" ").append(md_cell(e, paper, 3, s.replicates, empty)).append(" |");
-          csv_row.insert(csv_row.end(), {num(e.mean), num(e.half_width), num(paper), num(diff_over_ci(e, paper))});
+          csv_row.insert(csv_row.end(), {num(e.mean), num(e.half_width), num(paper), num(diff_over_ci(e, paper)),
+                                         std::to_string(e.count)});
         }
       }
       md << line << "\n";
@@ -696,7 +706,8 @@ inline std::string write_report(const Study& s, const std::vector<StudyRun>& run
      << "; \"paper\" is Tayeb et al. 2015 as printed"
      << (s.replicates > 1 ? ", and the difference is (dempack - paper) / CI half-width (negative: dempack lower). "
                             "The paper's value is one run, which carries a run's own seed-to-seed noise: against it, a "
-                            "difference up to sqrt(K + 1) half-widths (t s sqrt(1 + 1/K); 2 at K = 3) is within that noise"
+                            "difference up to sqrt(n + 1) half-widths (t s sqrt(1 + 1/n), n the cell's replicates; 2 at "
+                            "n = 3, 1.7 at n = 2) is within that noise"
                           : "")
      << ".\n";
   const std::string older = detail::older_analyses(runs, records);
