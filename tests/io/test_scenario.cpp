@@ -350,3 +350,17 @@ TEST_CASE("initial_state and time_step_report of a scenario: the reduced default
   s.apply_override("run.allow_large_dt=true");
   CHECK_NOTHROW(check_time_step(time_step_report(s, start), s.run.allow_large_dt));
 }
+
+TEST_CASE("every normal model name has its time-step check, and Hooke's adds the collision-time check") {
+  for (std::string_view n : normal_model_names) CHECK_NOTHROW(normal_model_kind(n));
+  CHECK(normal_model_kind("hooke") == NormalModelKind::hooke);
+  CHECK(normal_model_kind("hertz") == NormalModelKind::hertz);
+  const Refusal r = refusal([] { normal_model_kind("hertzz"); });
+  CHECK(r.field == "model.normal");
+  CHECK(r.what.find("hertzz") != std::string::npos);
+  Scenario s = Scenario::reduced_default();
+  const Insertion start = initial_state(s);
+  CHECK_FALSE(time_step_report(s, start).hooke);
+  s.apply_override("model.normal=hooke");
+  CHECK(time_step_report(s, start).hooke);
+}

@@ -656,13 +656,21 @@ inline Insertion initial_state(const Scenario& s) {
   return insert_particles(radii, s.box, s.material, s.particles.seed);
 }
 
+/// The time-step check's kind of a normal model name: every name of normal_model_names has its
+/// case here, so that a third law cannot be checked as another without a line added.
+inline NormalModelKind normal_model_kind(std::string_view normal) {
+  if (normal == "hertz") return NormalModelKind::hertz;
+  if (normal == "hooke") return NormalModelKind::hooke;
+  throw InputError("model.normal", normal, "has no time-step check; valid: " + join_names(normal_model_names));
+}
+
 /// The time-step times for a scenario's initial state: its smallest particle, falling at most the
 /// box height. Pass the result to check_time_step(report, s.run.allow_large_dt).
 inline TimeStepReport time_step_report(const Scenario& s, const Insertion& start) {
   const auto& r = start.particles.radius;
   const double r_min = r.empty() ? s.particles.min_radius() : *std::min_element(r.begin(), r.end());
   return time_step_report(s.run.dt, r_min, s.material, start.box.extent().z(), s.run.gravity,
-                          s.model.normal == "hooke" ? NormalModelKind::hooke : NormalModelKind::hertz);
+                          normal_model_kind(s.model.normal));
 }
 
 }  // namespace dempack
