@@ -246,6 +246,10 @@ TEST_CASE("validate names the field of every bad value the issue lists") {
   CHECK(validation_of("[model]\ncohesion = \"dmt\"\n").field == "model.cohesion");
   CHECK(validation_of("[model]\ncohesion = \"jkr+vdw\"\n").field == "model.cohesion");
   CHECK(validation_of("[model]\nnormal = \"hooke\"\ncohesion = \"jkr\"\n").field == "model.cohesion");
+  // LIGGGHTS 3.8's history rule would break JKR bonds in tension at rebuilds.
+  CHECK(validation_of("[model]\ncohesion = \"jkr\"\nkeep_history_until_rebuild = true\n").field ==
+        "model.keep_history_until_rebuild");
+  CHECK(validation_of("[model]\ncohesion = \"sjkr\"\nkeep_history_until_rebuild = true\n").field == "(accepted)");
   CHECK(validation_of("[material]\nsurface_energy = 0.0\n").field == "material.surface_energy");
   Refusal r = validation_of("[particles]\ndistribution = \"lognormal\"\n");
   CHECK(r.field == "particles.distribution");

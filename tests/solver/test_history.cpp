@@ -165,3 +165,40 @@ TEST_CASE("history rules: reset on separation (default) against LIGGGHTS 3.8's k
   // at a rebuild, which is what resetting on separation does: the same bits.
   CHECK(bitwise_equal_states(reset.particles(), keep_every.particles()));
 }
+
+TEST_CASE("the set-up evaluation advances no history: its tangential force is the damping alone, whatever dt") {
+  // Two touching spheres sliding past each other, zero history. LIGGGHTS' set-up evaluation
+  // (shearupdate = 0) takes the stored spring, here zero: F_t = -gamma_t v_t, with no k_t v_t dt
+  // increment (formulas.md 4.1). So the initial forces must not depend on dt; with the increment
+  // they would differ by k_t |v_t| (dt2 - dt1), about 4e-6 N here, against a damping force of 1e-4 N.
+  const Material m = Material::table1_iron();
+  const double r = 75e-6;
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem start;
+  start.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), r, m, 0, Vec3(0, 0.02, 0));
+  start.add(Vec3(0.5e-3 - (2 * r - 3e-9), 0.5e-3, 0.5e-3), r, m, 0, Vec3(0, -0.02, 0));
+  const auto initial_force_on_0 = [&](double dt) {
+    SimulationConfig config;
+    config.dt = dt;
+    config.gravity = Vec3::Zero();
+    const Simulation<HertzModel> sim({m}, 0, start, box, config);
+    return sim.particles().force[index_of(sim.particles(), 0)];
+  };
+  const Vec3 f1 = initial_force_on_0(1e-9), f2 = initial_force_on_0(3e-9);
+  CHECK(f1.x() > 0);                         // the normal push on id 0 (at larger x)
+  CHECK(f1.y() < 0);                         // damping against its +y slip
+  CHECK(std::abs(f1.y()) > 1e-5);            // a force to see, far above the 4e-6 N an increment would add
+  CHECK(f1 == f2);                           // the same bits for any dt: no increment
+}
+
+TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold beyond overlap") {
+  const Material m = Material::table1_iron();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem start;
+  start.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  SimulationConfig config;
+  config.dt = 1e-9;
+  config.options.keep_history_until_rebuild = true;
+  CHECK_THROWS_AS(Simulation<HertzJkrModel>({m}, 0, start, box, config), InputError);
+  CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
+}

@@ -222,6 +222,13 @@ struct Scenario {
   void validate_model() const {
     // The names and their combinations come from the model table (contact/models.hpp).
     check_model_names(model.normal, model.cohesion, "model.normal", "model.cohesion");
+    // LIGGGHTS 3.8's rule keeps, at a rebuild, the state of the pairs that overlap; a JKR bond holds
+    // beyond contact (to -delta_c, jkr.hpp), so under that rule a rebuild would break the bonds in
+    // tension at whatever step it fell. LIGGGHTS 3.8 has no JKR to be matched.
+    if (model.cohesion == "jkr" && model.keep_history_until_rebuild)
+      throw InputError("model.keep_history_until_rebuild", "true",
+                       "cannot be combined with model.cohesion = jkr: the LIGGGHTS 3.8 rule would break JKR bonds in "
+                       "tension at every neighbour rebuild");
     require(model.vdw_cutoff_factor > 1 && std::isfinite(model.vdw_cutoff_factor), "model.vdw_cutoff_factor",
             model.vdw_cutoff_factor, "must be > 1 (h_max = factor h_min)");
   }

@@ -9,6 +9,14 @@
 
 namespace dempack {
 
+/// The step over which a contact's history moves: dt, or 0 for an evaluation that advances no
+/// history (UpdateHistory false), so that the tangential spring is the stored one, with no
+/// increment, as LIGGGHTS' set-up evaluation (shearupdate = 0, formulas.md 4.1) takes it.
+template <bool UpdateHistory>
+constexpr double history_step(double dt) noexcept {
+  return UpdateHistory ? dt : 0.0;
+}
+
 /// Contacts seen by one force evaluation.
 struct ContactTally {
   std::uint64_t pairs = 0;          ///< touching particle pairs

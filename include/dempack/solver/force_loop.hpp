@@ -53,7 +53,8 @@ PairForce evaluate_cached(const typename Model::Params& p, const ContactGeometry
 
 /// Phase (a) for pairs [begin, end), one contact at a time with the model's own evaluate(): the
 /// reference, and the path of a model with a law written for double only. With UpdateHistory false the
-/// history is read but not written (the set-up evaluation, as LIGGGHTS' shearupdate = 0).
+/// history is read but neither advanced (history_step) nor written: the set-up evaluation, as
+/// LIGGGHTS' shearupdate = 0.
 /// `reset_when_out_of_reach` is the default history rule (reset on separation); LIGGGHTS 3.8 mode
 /// keeps it until the rebuild. `record` gets each evaluated pair's normal force and touching flag
 /// (what the slots do not hold), for reporting the forces of this evaluation later.
@@ -85,7 +86,7 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p, const PairInput
     }
     const double r = std::sqrt(r2);
     const ContactGeometry g = pair_geometry(d, r, p.radius[i], p.radius[j], p.mass[i], p.mass[j], p.velocity[i],
-                                            p.velocity[j], p.omega[i], p.omega[j], dt);
+                                            p.velocity[j], p.omega[i], p.omega[j], history_step<UpdateHistory>(dt));
     PairForce f;
     if constexpr (UpdateHistory) {
       f = detail::evaluate_cached<Model>(in.table[in.param[k]], g, history[k], in.constant[k]);
@@ -247,7 +248,8 @@ ContactTally add_wall_forces_scalar(ParticleSystem& p, const Box& box, const Wal
         continue;
       }
       const ContactGeometry g =
-          wall_geometry(Box::wall_normal(w), distance, p.radius[q], p.mass[q], p.velocity[q], p.omega[q], dt);
+          wall_geometry(Box::wall_normal(w), distance, p.radius[q], p.mass[q], p.velocity[q], p.omega[q],
+                        history_step<UpdateHistory>(dt));
       PairForce f;
       if constexpr (UpdateHistory) {
         f = detail::evaluate_cached<Model>(in.table[in.param[q]], g, h, in.constant[q]);

@@ -467,6 +467,14 @@ class Simulation {
               "must be finite");
     }
     (void)id_ranks(p.id);
+    // At a rebuild that rule keeps the state of the pairs that overlap; a law that defines its own
+    // contact (JKR) holds bonds beyond overlap, which it would break at whatever step a rebuild fell.
+    if constexpr (requires { typename Model::Cohesion; }) {
+      if constexpr (detail::DefinesContact<typename Model::Cohesion>)
+        require(!config_.options.keep_history_until_rebuild, "options.keep_history_until_rebuild", 1,
+                "cannot be combined with a cohesion law that defines the contact (JKR): it would break bonds "
+                "in tension at neighbour rebuilds");
+    }
   }
 
   double min_radius() const {

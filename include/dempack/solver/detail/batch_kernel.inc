@@ -130,7 +130,8 @@ template <ContactLaw Model, bool UpdateHistory>
       const P r = lanes::sqrt(d.squaredNorm());
       const P ri = P::gather(p.radius.data(), i), rj = P::gather(p.radius.data(), j);
       const ContactGeometryOf<P> g = pair_geometry_of<P>(d, r, ri, rj, P::gather(in.radius_eff, k),
-                                                         P::gather(in.mass_eff, k), vi, vj, wi, wj, dt);
+                                                         P::gather(in.mass_eff, k), vi, vj, wi, wj,
+                                                         history_step<UpdateHistory>(dt));
       const History* hq[W];
       for (int l = 0; l < W; ++l) hq[l] = &history[k[l]];
       LaneHistory h;
@@ -292,7 +293,8 @@ template <ContactLaw Model, bool UpdateHistory>
         P::gather3(velocity, q, 3, vi.x, vi.y, vi.z);
         P::gather3(omega, q, 3, wi.x, wi.y, wi.z);
         const ContactGeometryOf<P> g = wall_geometry_of<P>(normal, P::load(&lane_dist[s]), P::gather(p.radius.data(), q),
-                                                           P::gather(p.mass.data(), q), vi, wi, dt);
+                                                           P::gather(p.mass.data(), q), vi, wi,
+                                                           history_step<UpdateHistory>(dt));
         const History* hq[W];
         for (int l = 0; l < W; ++l) hq[l] = &history[slot[l]];
         LaneHistory h;
