@@ -142,7 +142,7 @@ int run_analyze(const std::vector<std::string>& argv) {
     require(*ro.density > 0, "--density", *ro.density, "must be > 0");
   }
   const std::filesystem::path out_dir =
-      a.has("--out") ? std::filesystem::path(a.text("--out", "")) : std::filesystem::path("analysis") / file.stem();
+      a.has("--out") ? std::filesystem::path(a.folder("--out", "")) : std::filesystem::path("analysis") / file.stem();
 
   const io::PackingSource src = io::read_packing_file(file, ro);
   if (src.format == "liggghts-dump" && !src.force_source.empty() && !ro.subtract_gravity)
@@ -150,6 +150,7 @@ int run_analyze(const std::vector<std::string>& argv) {
                  "force of a settled bed is then about 0. Pass --gravity 0 0 -9.81 (with --density or a mass "
                  "column) to subtract m g.\n";
   const analysis::AnalysisResult result = analysis::analyze(src.packing, o);
+  make_output_folder(out_dir, "--out");
   const std::vector<std::string> files = analysis::write_tables(result, src.packing, out_dir);
 
   json::Value input = json::Object{{"file", file.string()},

@@ -12,11 +12,13 @@
 // The last forms exist for cross-validation against LIGGGHTS (bench/scripts/compare_liggghts.sh):
 // the same initial state (positions, radii, velocities, spins) in both codes, the full state
 // written as a LIGGGHTS `dump custom` so that one reader compares both.
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,6 +30,7 @@
 #include <omp.h>
 #endif
 
+#include <dempack/analysis/pair_search.hpp>
 #include <dempack/contact/dispatch.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/scenario.hpp>
@@ -65,7 +68,8 @@ void bench_help() {
                "                              every N steps (default 256; 0 = equal blocks); the JSON's\n"
                "                              thread_blocks gives the particles per thread at the end\n"
                "  --steps N                   steps to time (default 20000)\n"
-               "  --dt S                      time step, s (default 1e-8)\n"
+               "  --dt S                      time step, s (default 1e-8; refused above 0.3 Rayleigh times\n"
+               "                              of the smallest sphere, as by pack, unless --allow-large-dt)\n"
                "  --skin M                    Verlet skin, m (default 0: automatic, 0.2 x smallest radius)\n"
                "  --seed N                    seed of the dilute placement (default 1)\n"
                "  --make-dense-bed FILE       settle the dilute paper case (softened stiffness, larger dt,\n"
@@ -199,13 +203,39 @@ json::Value time_solver(bench::Bed&& bed, const Material& m, const SimulationCon
   return out;
 }
 
+/// Refuses a bed that no timed run should start from: a sphere wider than the box, or two spheres
+/// overlapping by more than 5% of the smaller radius (a settled bed's overlaps are about 1e-4 of
+/// it; one of 5% holds an elastic energy that throws the bed apart in the first steps).
+void check_bed(const bench::Bed& bed, const std::string& state) {
+  const ParticleSystem& p = bed.particles;
+  const double narrowest = bed.box.extent().minCoeff();
+  double r_max = 0;
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    if (2 * p.radius[q] > narrowest)
+      throw InputError("--state", state,
+                       "sphere id " + std::to_string(p.id[q]) + " (R = " + format_value(p.radius[q]) +
+                           " m) is wider than the box's narrowest extent, " + format_value(narrowest) + " m");
+    r_max = std::max(r_max, p.radius[q]);
+  }
+  double worst = 0;
+  std::size_t wi = 0, wj = 0;
+  analysis::for_each_pair_within(p.position, 2 * r_max, [&](std::size_t i, std::size_t j, double r) {
+    const double ratio = (p.radius[i] + p.radius[j] - r) / std::min(p.radius[i], p.radius[j]);
+    if (ratio > worst) worst = ratio, wi = i, wj = j;
+  });
+  if (worst > 0.05)
+    throw InputError("--state", state,
+                     "spheres id " + std::to_string(p.id[wi]) + " and " + std::to_string(p.id[wj]) + " overlap by " +
+                         format_value(worst) + " of the smaller radius (more than 0.05): not a bed to start from");
+}
+
 }  // namespace
 
 int run_bench(const std::vector<std::string>& argv) {
   const Args a(argv, {"--state", "--model", "--cohesion", "--threads", "--steps", "--dt", "--skin", "--seed",
                       "--make-dense-bed", "--velocities", "--set", "--dump", "--dump-every", "--write-start",
                       "--balance-every"},
-               {"--help"}, {{"--box", 6}, {"--tile", 2}});
+               {"--help", "--allow-large-dt"}, {{"--box", 6}, {"--tile", 2}});
   if (a.has("--help")) {
     bench_help();
     return 0;
@@ -354,6 +384,18 @@ int run_bench(const std::vector<std::string>& argv) {
     bed = bench::tiled(bed, tile_x, tile_y, iron);
   }
 
+  check_bed(bed, state);
+  {
+    // The stability check of `dempack pack`, for the bed's smallest sphere and the material as set.
+    double r_min = std::numeric_limits<double>::infinity();
+    for (double r : bed.particles.radius) r_min = std::min(r_min, r);
+    try {
+      check_time_step(time_step_report(config.dt, r_min, iron, bed.box.extent().z(), 9.81, normal_model_kind(model)),
+                      a.has("--allow-large-dt"));
+    } catch (const InputError& e) {
+      throw InputError("--dt", a.text("--dt", format_value(config.dt)), e.why());
+    }
+  }
   const std::size_t particles = bed.particles.size();
   json::Value out = std::visit(
       [&](auto tag) {

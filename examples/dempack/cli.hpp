@@ -4,10 +4,13 @@
 // before any work is done.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include <dempack/core/error.hpp>
@@ -101,6 +104,15 @@ class Args {
     return out;
   }
 
+  /// A flag that names a folder (--out): its value, which may not be empty, or `fallback` when the
+  /// flag is absent.
+  std::string folder(const std::string& name, const std::string& fallback) const {
+    if (!has(name)) return fallback;
+    const std::string v = text(name, fallback);
+    if (v.empty()) throw InputError(name, "\"\"", "must name a folder (leave the flag out for its default)");
+    return v;
+  }
+
   static double parse_number(const std::string& name, const std::string& s) {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
@@ -112,5 +124,14 @@ class Args {
   std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
 };
+
+/// Makes an output folder and its parents, or refuses it as bad input that names `field` (the flag
+/// or key that chose it) where it cannot be made: a path through a file, no permission.
+inline void make_output_folder(const std::filesystem::path& dir, std::string_view field) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(field, dir.string(), "cannot be made a folder: " + (ec ? ec.message() : "a file is there"));
+}
 
 }  // namespace dempack::cli

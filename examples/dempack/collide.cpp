@@ -8,6 +8,7 @@
 
 #include <dempack/contact/dispatch.hpp>
 #include <dempack/io/json.hpp>
+#include <dempack/io/scenario.hpp>
 #include <dempack/solver/impact.hpp>
 
 #include "cli.hpp"
@@ -26,7 +27,8 @@ void collide_help() {
                "                               against the wall the sphere moves at V)\n"
                "  --angle DEG                  angle of the relative velocity from the normal, degrees\n"
                "  --wall                       one sphere on a fixed plane instead of two spheres\n"
-               "  --dt S                       time step, s\n"
+               "  --dt S                       time step, s (refused above 0.3 Rayleigh times unless\n"
+               "                               --allow-large-dt)\n"
                "  --max-time S                 simulated time after which spheres still together count as\n"
                "                               captured, s (default: long enough for any rebound)\n"
                "  --restitution E --friction MU --rolling-friction MUR\n"
@@ -44,7 +46,7 @@ int run_collide(const std::vector<std::string>& argv) {
                {"--model", "--cohesion", "--radius", "--speed", "--angle", "--dt", "--max-time", "--restitution", "--friction",
                 "--rolling-friction", "--young", "--poisson", "--density", "--cohesion-energy-density",
                 "--hamaker", "--min-separation", "--surface-energy"},
-               {"--wall", "--limit-force", "--help"});
+               {"--wall", "--limit-force", "--allow-large-dt", "--help"});
   if (a.has("--help")) {
     collide_help();
     return 0;
@@ -94,6 +96,13 @@ int run_collide(const std::vector<std::string>& argv) {
   require(m.min_separation > 0, "--min-separation", m.min_separation, "must be > 0");
   require(m.surface_energy > 0 && std::isfinite(m.surface_energy), "--surface-energy", m.surface_energy, "must be > 0");
   const AnyModel chosen = select_model(model, cohesion, "--model", "--cohesion");
+  // The stability check of `dempack pack` for this sphere and material (a dt far above it gives
+  // numbers, not physics: restitution 1e22 at dt = 1e-3).
+  try {
+    check_time_step(time_step_report(s.dt, s.radius, m, 0.0, 0.0, normal_model_kind(model)), a.has("--allow-large-dt"));
+  } catch (const InputError& e) {
+    throw InputError("--dt", a.text("--dt", format_value(s.dt)), e.why());
+  }
 
   std::string model_name;
   double pull_off = 0;

@@ -109,7 +109,7 @@ PackRequest parse_request(const Args& a) {
     else throw InputError("--preset", preset, "unknown preset; valid: default, paper");
     req.scenario = a.positional().empty() ? base : Scenario::parse_toml_file(a.positional().front(), base);
     for (const std::string& s : a.all("--set")) req.scenario.apply_override(s);
-    if (a.has("--out")) req.scenario.output.out_dir = a.text("--out", "");
+    if (a.has("--out")) req.scenario.output.out_dir = a.folder("--out", "");
     if (a.has("--allow-large-dt")) req.scenario.run.allow_large_dt = true;
     req.out_dir = req.scenario.effective_out_dir();
   }
@@ -679,7 +679,7 @@ int run_pack(const std::vector<std::string>& argv) {
   // there is reported as such (not as an unfinished run to resume), and no other process can start
   // a run there between the judgement and the first write.
   refuse_foreign_folder(req);
-  fs::create_directories(req.out_dir);
+  make_output_folder(req.out_dir, "output.out_dir");
   const FolderLock lock = lock_output_folder(req);
   check_output_folder(req, a.has("--force"));
   if (req.resume && finished_run(req.out_dir)) {

@@ -23,6 +23,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -97,23 +98,48 @@ bool run_has(const Study& study, const StudyRun& r, const std::string& key, cons
       }
       return study.axes[a].values[r.value[a]].label == value;
     }
-  if (key == "replicate") return std::to_string(r.replicate) == value;
+  if (key == "replicate") {
+    char* end = nullptr;
+    const long k = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || k < 1 || static_cast<std::uint64_t>(k) > study.replicates)
+      throw InputError("--only", key + "=" + value,
+                       "this study's replicates are 1 to " + std::to_string(study.replicates));
+    return r.replicate == static_cast<std::uint64_t>(k);
+  }
   Scenario s = r.scenario;
-  s.apply_override(key + "=" + value);   // names an unknown key
+  try {
+    s.apply_override(key + "=" + value);
+  } catch (const InputError& e) {
+    std::string axes;
+    for (const auto& axis : study.axes) axes.append(axes.empty() ? "" : ", ").append(axis.name);
+    throw InputError("--only", key + "=" + value,
+                     "'" + key + "' is not an axis of this study (" + axes + "), 'replicate' or a scenario key that " +
+                         "takes that value: " + e.what());
+  }
   return s.to_toml() == r.scenario.to_toml();
 }
 
 std::vector<const StudyRun*> select(const Study& study, const std::vector<StudyRun>& runs, const Selection& sel) {
   std::vector<const StudyRun*> kept;
+  std::set<std::string> matched;   // the key=value of --only that some run of the study has
   for (const StudyRun& r : runs) {
     bool ok = true;
     for (const auto& [key, values] : sel.only) {
       bool any = false;
-      for (const auto& v : values) any = run_has(study, r, key, v) || any;
+      for (const auto& v : values)
+        if (run_has(study, r, key, v)) {
+          any = true;
+          matched.insert(key + "=" + v);
+        }
       ok = ok && any;
     }
     if (ok) kept.push_back(&r);
   }
+  // A value that no run has is a typo or a misunderstanding, not an empty study to report.
+  for (const auto& [key, values] : sel.only)
+    for (const auto& v : values)
+      if (!matched.count(key + "=" + v))
+        throw InputError("--only", key + "=" + v, "no run of this study has that value");
   std::vector<const StudyRun*> share;
   for (std::size_t k = 0; k < kept.size(); ++k)
     if (k % sel.shards == sel.shard - 1) share.push_back(kept[k]);
@@ -130,10 +156,11 @@ Selection parse_selection(const Args& a) {
   if (a.has("--shard")) {
     const std::string s = a.text("--shard", "");
     const auto slash = s.find('/');
-    char* end = nullptr;
+    char *end = nullptr, *n_end = nullptr;
     const long i = slash == std::string::npos ? 0 : std::strtol(s.c_str(), &end, 10);
-    const long n = slash == std::string::npos ? 0 : std::strtol(s.c_str() + slash + 1, nullptr, 10);
-    if (slash == std::string::npos || end != s.c_str() + slash || n < 1 || i < 1 || i > n)
+    const long n = slash == std::string::npos ? 0 : std::strtol(s.c_str() + slash + 1, &n_end, 10);
+    if (slash == std::string::npos || end != s.c_str() + slash || n_end == s.c_str() + slash + 1 || *n_end != '\0' ||
+        n < 1 || i < 1 || i > n)
       throw InputError("--shard", s, "expected i/n with 1 <= i <= n (e.g. 2/8)");
     sel.shard = static_cast<std::size_t>(i);
     sel.shards = static_cast<std::size_t>(n);
@@ -219,8 +246,8 @@ void claim_folder(const Study& study, const fs::path& dir) {
                      "holds a different study (its study.toml differs from this one's)" + moved +
                          ": choose another --out, or run the study as it was defined there");
   }
-  fs::create_directories(dir / "scenarios");
-  fs::create_directories(dir / "logs");
+  make_output_folder(dir / "scenarios", "--out");
+  make_output_folder(dir / "logs", "--out");
   if (claimed) return;
   // Atomically: a study killed while writing it, or a second shard reading it, never sees half;
   // through a temporary of this process's own, as shards started together both write it.
@@ -581,8 +608,8 @@ int run_merge(const Args& a) {
     dirs.emplace_back(d);
   }
   const std::vector<StudyRun> runs = study->runs();
-  const fs::path out = a.text("--out", "runs/study-" + study->name + "-merged");
-  fs::create_directories(out);
+  const fs::path out = a.folder("--out", "runs/study-" + study->name + "-merged");
+  make_output_folder(out, "--out");
   report(*study, runs, dirs, out, !a.has("--no-plots"));
   return 0;
 }
@@ -606,7 +633,14 @@ int run_study(const std::vector<std::string>& argv) {
   const std::vector<StudyRun> runs = study.runs();
   const std::vector<const StudyRun*> chosen = select(study, runs, sel);
   refuse_undone_sets(a, study, chosen);
-  const fs::path dir = a.text("--out", "runs/study-" + study.name);
+  const fs::path dir = a.folder("--out", "runs/study-" + study.name);
+  // The job and thread counts are checked with --print too: a command line that prints is one
+  // that runs.
+  const long jobs = a.integer("--jobs", 1);
+  require(jobs >= 1 && jobs <= 4096, "--jobs", static_cast<double>(jobs), "must be in [1, 4096]");
+  const long cores = std::max(1u, std::thread::hardware_concurrency());
+  const long threads = a.integer("--threads", std::max(1L, cores / jobs));
+  require(threads >= 1 && threads <= 4096, "--threads", static_cast<double>(threads), "must be in [1, 4096]");
   if (a.has("--print")) {
     std::cout << "# study '" << study.name << "': " << chosen.size() << " of " << runs.size() << " runs, folder "
               << dir.string() << "/scenarios/\n";
@@ -614,11 +648,6 @@ int run_study(const std::vector<std::string>& argv) {
       std::cout << r->index + 1 << " " << r->folder << " seed " << r->scenario.particles.seed << "\n";
     return 0;
   }
-  const long jobs = a.integer("--jobs", 1);
-  require(jobs >= 1 && jobs <= 4096, "--jobs", static_cast<double>(jobs), "must be in [1, 4096]");
-  const long cores = std::max(1u, std::thread::hardware_concurrency());
-  const long threads = a.integer("--threads", std::max(1L, cores / jobs));
-  require(threads >= 1 && threads <= 4096, "--threads", static_cast<double>(threads), "must be in [1, 4096]");
   if (!a.has("--report")) check_runs(chosen);
   claim_folder(study, dir);
   if (!a.has("--report")) check_records(chosen, dir);

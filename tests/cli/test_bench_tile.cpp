@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <fstream>
 #include <vector>
 
 #include <dempack/core/json.hpp>
@@ -75,4 +76,33 @@ TEST_CASE("bench --tile refuses a count that is not a whole number in [1, 1000],
   const auto r = dempack::test::run_dempack("bench", {"--make-dense-bed", "x.txt", "--tile", "2", "2"});
   CHECK(r.status == 2);
   CHECK(r.err.find("--tile") != std::string::npos);
+}
+
+TEST_CASE("bench refuses a bed no run should start from, and a dt above the stable limit, naming them") {
+  // Two spheres overlapping by half a radius; one sphere wider than its box; a dt of 1e-3 s.
+  std::ofstream("overlapping_bed.txt") << "box 0 0.004 0 0.004 0 0.004\n0.001 0.001 0.001 0.0001\n0.00115 0.001 0.001 0.0001\n";
+  std::ofstream("wide_bed.txt") << "box 0 0.0001 0 0.004 0 0.004\n0.00005 0.002 0.002 0.0001\n";
+  std::ofstream("fine_bed.txt") << "box 0 0.004 0 0.004 0 0.004\n0.001 0.001 0.001 0.0001\n0.0013 0.001 0.001 0.0001\n";
+  const struct {
+    std::vector<std::string> args;
+    std::string expect;
+  } cases[] = {
+      {{"--state", "overlapping_bed.txt"}, "overlap by 0.5 of the smaller radius"},
+      {{"--state", "wide_bed.txt"}, "wider than the box"},
+      {{"--state", "fine_bed.txt", "--dt", "1e-3"}, "--dt = 1e-3"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = c.args;
+    args.insert(args.end(), {"--steps", "1", "--threads", "1"});
+    const auto r = dempack::test::run_dempack("bench", args);
+    CAPTURE(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err.find(c.expect) != std::string::npos);
+  }
+  const auto ok = dempack::test::run_dempack("bench", {"--state", "fine_bed.txt", "--steps", "1", "--threads", "1"});
+  CHECK(ok.status == 0);
+  const auto allowed = dempack::test::run_dempack(
+      "bench", {"--state", "fine_bed.txt", "--dt", "1e-6", "--allow-large-dt", "--steps", "1", "--threads", "1"});
+  CHECK(allowed.status == 0);
 }

@@ -188,6 +188,7 @@ TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in t
       {{"--restitution", "0"}, "--restitution", "0"},
       {{"--angle", "95"}, "--angle", "95"},
       {{"--dt", "0"}, "--dt", "0"},
+      {{"--dt", "1e-3"}, "--dt", "1e-3"},   // 1e4 Rayleigh times: refused as by pack
       {{"--poisson", "0.7"}, "--poisson", "0.7"},
       {{"--young", "-2e11"}, "--young", "-2e11"},
       {{"--density", "nan"}, "--density", "nan"},

@@ -126,6 +126,21 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
   CHECK(slurp(dir / "keep.txt") == "precious");
 }
 
+TEST_CASE("pack: an empty --out, or one through a file, is refused as input (exit 2), not as a failure") {
+  const fs::path dir = fresh_dir("out_through_file");
+  fs::create_directories(dir);
+  std::ofstream(dir / "a_file") << "x";
+  const dempack::test::ProgramRun through =
+      dempack::test::run_dempack("pack", {"--out", (dir / "a_file" / "sub").string(), "--threads", "1"});
+  CAPTURE(through.err);
+  CHECK(through.status == 2);
+  CHECK(through.err.find("output.out_dir") != std::string::npos);
+  const dempack::test::ProgramRun empty = dempack::test::run_dempack("pack", {"--out", "", "--threads", "1"});
+  CAPTURE(empty.err);
+  CHECK(empty.status == 2);
+  CHECK(empty.err.find("--out") != std::string::npos);
+}
+
 TEST_CASE("pack: a malformed scenario file is refused with its line") {
   const fs::path dir = fresh_dir("malformed");
   fs::create_directories(dir);

@@ -183,6 +183,15 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--shard", "4/3"}, "--shard");
   check({"--only", "model=hoke"}, "hoke");
   check({"--only", "particles.colour=red"}, "particles.colour");
+  // A selection that matches nothing is refused, not run as an empty study.
+  check({"--only", "replicate=2"}, "replicate=2");            // K = 1
+  check({"--only", "replicate=abc"}, "replicate=abc");
+  check({"--only", "particles.count=5"}, "particles.count=5");   // a key no run has at that value
+  check({"--shard", "2/3/4"}, "--shard");
+  check({"--shard", "1/2x"}, "--shard");
+  check({"--shard", "1/"}, "--shard");
+  check({"--print", "--jobs", "-1"}, "--jobs");                // --print checks what a run would
+  check({"--print", "--threads", "1x"}, "--threads");
   check({"--replicates", "0"}, "--replicates");
   check({"--set", "run.dt=1e-6"}, "dt");
   check({"--set", "particles.count=0"}, "particles.count");
