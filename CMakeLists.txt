@@ -32,6 +32,11 @@ target_include_directories(dempack INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dempack INTERFACE Eigen3::Eigen)
+# Same input, same bits, on every platform: a compiler that fuses a * b + c into one FMA (GCC and
+# Clang do where the target has FMA: aarch64, -march=native on x86) rounds once instead of twice,
+# and the drawn radii, the placements and every force change. Not a warning flag: it is part of
+# what the headers promise, so it travels to users' builds with the target.
+target_compile_options(dempack INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
 if(DEMPACK_ENABLE_OPENMP)
   target_link_libraries(dempack INTERFACE OpenMP::OpenMP_CXX)
 endif()

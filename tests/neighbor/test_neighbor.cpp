@@ -179,6 +179,17 @@ TEST_CASE("skin rule: rebuild exactly when a particle moved more than half the s
   CHECK(trigger.exceeded(trigger.max_displacement_squared(x, 0, 2)));
   CHECK_FALSE(trigger.exceeded(trigger.max_displacement_squared(x, 1, 2)));
   CHECK(trigger.exceeded(std::numeric_limits<double>::quiet_NaN()));
+  // A NaN position among finite ones, first, last or in between, is a rebuild (whose grid then
+  // refuses it): std::max would have dropped it.
+  for (std::size_t at = 0; at < 3; ++at) {
+    std::vector<Vec3> y = {Vec3(0, 0, 0), Vec3(1e-3, 0, 0), Vec3(2e-3, 0, 0)};
+    trigger.reset(y, skin);
+    y[at].x() = std::numeric_limits<double>::quiet_NaN();
+    CAPTURE(at);
+    CHECK(trigger.exceeded(trigger.max_displacement_squared(y, 0, 3)));
+  }
+  CHECK(std::isnan(max_keeping_nan(std::numeric_limits<double>::quiet_NaN(), 1.0)));
+  CHECK(max_keeping_nan(2.0, 1.0) == 2.0);
 }
 
 TEST_CASE("key order: pairs sorted by (lower rank, upper rank), a CSR over the lower rank") {

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <vector>
 
@@ -201,4 +202,33 @@ TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold bey
   config.options.keep_history_until_rebuild = true;
   CHECK_THROWS_AS(Simulation<HertzJkrModel>({m}, 0, start, box, config), InputError);
   CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
+}
+
+TEST_CASE("a particle whose position became NaN stops the run (the skin check keeps the NaN)") {
+  const Material m = Material::table1_iron();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem start;
+  start.add(Vec3(0.3e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  start.add(Vec3(0.7e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  SimulationConfig config;
+  config.dt = 1e-8;
+  config.gravity = Vec3::Zero();
+  Simulation<HertzModel> sim({m}, 0, start, box, config);
+  sim.run(10);
+  sim.particles().velocity[0].x() = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS(sim.run(10));
+}
+
+TEST_CASE("a vdW cut-off factor that would leave touching pairs unlisted is refused by the solver") {
+  const Material m = Material::table1_iron();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem start;
+  start.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  SimulationConfig config;
+  config.dt = 1e-8;
+  for (const double f : {0.5, -1e5, std::numeric_limits<double>::quiet_NaN()}) {
+    CAPTURE(f);
+    config.options.vdw_cutoff_factor = f;
+    CHECK_THROWS_AS(Simulation<HertzVdwModel>({m}, 0, start, box, config), InputError);
+  }
 }

@@ -11,6 +11,10 @@
 
 namespace dempack {
 
+/// max(m, d) that keeps a NaN, from either side: std::max(m, NaN) is m, which would let a particle
+/// with a NaN position go unnoticed (it then drops out of every pair, r^2 < reach^2 being false).
+inline double max_keeping_nan(double m, double d) noexcept { return (d > m || d != d) ? d : m; }
+
 class RebuildTrigger {
  public:
   /// Records the positions of a fresh build and the skin it was built with (m).
@@ -24,7 +28,7 @@ class RebuildTrigger {
   /// Largest squared displacement (m^2) since the build among particles [begin, end).
   double max_displacement_squared(const std::vector<Vec3>& x, std::size_t begin, std::size_t end) const noexcept {
     double m = 0;
-    for (std::size_t k = begin; k < end; ++k) m = std::max(m, (x[k] - reference_[k]).squaredNorm());
+    for (std::size_t k = begin; k < end; ++k) m = max_keeping_nan(m, (x[k] - reference_[k]).squaredNorm());
     return m;
   }
 

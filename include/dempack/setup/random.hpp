@@ -10,7 +10,8 @@
 //     between C libraries in the last bit.
 // IEEE-754 +, -, *, / and sqrt are correctly rounded, so the bits are the same everywhere as long
 // as the compiler does not fuse a*b+c into one FMA. x86-64 builds at the default -march never do;
-// on targets with FMA (aarch64, -march=native) build with -ffp-contract=off to keep the bits.
+// on targets with FMA (aarch64, -march=native) -ffp-contract=off keeps the bits, and the dempack
+// CMake target sets it (CMakeLists.txt); a build that does not use the target must pass it itself.
 #include <array>
 #include <cmath>
 #include <cstdint>

@@ -84,6 +84,9 @@ struct SimulationConfig {
     require(dt > 0 && std::isfinite(dt), "dt", dt, "must be > 0");
     require(gravity.allFinite(), "gravity", gravity.norm(), "must be finite");
     require(skin >= 0 && std::isfinite(skin), "skin", skin, "must be >= 0 (0 = automatic)");
+    // The vdW reach is factor h_min: a factor below 1 (or NaN) would leave touching pairs unlisted.
+    require(options.vdw_cutoff_factor > 1 && std::isfinite(options.vdw_cutoff_factor), "options.vdw_cutoff_factor",
+            options.vdw_cutoff_factor, "must be > 1 (h_max = factor h_min)");
   }
 };
 
@@ -195,7 +198,7 @@ class Simulation {
         barrier->arrive_and_wait();
         lap(timings().integration_seconds);
         double moved = 0;
-        for (std::size_t q = 0; q < threads; ++q) moved = std::max(moved, slots_[q].displacement[s % 2]);
+        for (std::size_t q = 0; q < threads; ++q) moved = max_keeping_nan(moved, slots_[q].displacement[s % 2]);
         if (forced || !(moved <= threshold)) {
           if (master) {
             try {
@@ -247,7 +250,7 @@ class Simulation {
           verlet_second_half(P, dt, from, to);
           if (next) {
             verlet_first_half(P, dt, from, to);
-            moved_next = std::max(moved_next, trigger_.max_displacement_squared(P.position, from, to));
+            moved_next = max_keeping_nan(moved_next, trigger_.max_displacement_squared(P.position, from, to));
           }
           lap(timings().integration_seconds);
         };
