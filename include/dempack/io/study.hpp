@@ -296,7 +296,8 @@ inline StudyAxis parse_axis(const toml::node& n, std::size_t k) {
   const toml::node* cond = t.get("condition");
   if ((key != nullptr) == (cond != nullptr))
     throw InputError(where + "key", key ? study_string(*key, where + "key") : "(missing)",
-                     "an axis has either a key with values or [[axis.condition]] tables, not both");
+                     key ? "an axis has either a key with values or [[axis.condition]] tables, not both"
+                         : "an axis needs a key with values, or [[axis.condition]] tables");
   if (key) {
     axis.key = std::string(Scenario::override_key(study_string(*key, where + "key")));
     return parse_key_axis(t, where, std::move(axis));
