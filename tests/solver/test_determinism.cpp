@@ -128,6 +128,18 @@ TEST_CASE("rebuilding the list every step gives the same bits as rebuilding when
     CHECK(a.contacts_seen > 100);
     CHECK(a.diagnostics.neighbor_rebuilds >= 3);
   }
+  // Laws that act beyond contact: their reach (the vdW cut-off gap, a JKR bond's separation
+  // distance) widens the list, and a pair missing from it would change the bits.
+  SUBCASE("Hertz + sJKR + vdW: attraction across gaps") {
+    const Run a = check_rebuild_invariance<HertzSjkrVdwModel>(start, box, m, lazy, steps);
+    CHECK(a.contacts_seen > 100);
+    CHECK(a.diagnostics.neighbor_rebuilds >= 3);
+  }
+  SUBCASE("Hertz + JKR: bonds held beyond contact") {
+    const Run a = check_rebuild_invariance<HertzJkrModel>(start, box, m, lazy, steps);
+    CHECK(a.contacts_seen > 100);
+    CHECK(a.diagnostics.neighbor_rebuilds >= 3);
+  }
 }
 
 TEST_CASE("the checksum follows the state, not the internal order") {
