@@ -120,6 +120,8 @@ int run_analyze(const std::vector<std::string>& argv) {
   require(o.margin_diameters >= 0, "--margin", o.margin_diameters, "must be >= 0");
   require(o.rdf_bin_diameters > 0, "--rdf-bin", o.rdf_bin_diameters, "must be > 0");
   require(o.rdf_max_diameters > o.rdf_bin_diameters, "--rdf-max", o.rdf_max_diameters, "must be larger than --rdf-bin");
+  require(o.rdf_max_diameters / o.rdf_bin_diameters <= 1e6, "--rdf-max", o.rdf_max_diameters,
+          "gives more than 1e6 bins of --rdf-bin");
   require(o.profile_bin_diameters > 0, "--profile-bin", o.profile_bin_diameters, "must be > 0");
   require(o.surface_window_diameters >= 0, "--surface-window", o.surface_window_diameters, "must be >= 0");
   require(bins >= 1 && bins <= 1000000, "--force-bins", static_cast<double>(bins), "must be in [1, 1e6]");
