@@ -353,8 +353,11 @@ class PackRun {
       const std::string name = e.path().filename().string();
       // Not the lock this process holds: a new file in its place would be a second, free lock.
       // Not scenario.toml, replaced atomically below: a second pack started on this folder (a
-      // second study's) reads it before it finds the lock held, and must not find it gone.
-      if (written_by_pack(name) && name != folder_lock_file && name != "scenario.toml") old.push_back(e.path());
+      // second study's) reads it before it finds the lock held, and must not find it gone. Nor a
+      // temporary of it (scenario.toml.PID.tmp): that second study may be writing it right now,
+      // and would fail to rename it.
+      const bool scenario_file = name == "scenario.toml" || io::atomic_target_name(name) == "scenario.toml";
+      if (written_by_pack(name) && name != folder_lock_file && !scenario_file) old.push_back(e.path());
     }
     // summary.json first: a kill while clearing must not leave a folder that reads as finished.
     std::stable_partition(old.begin(), old.end(), [](const fs::path& f) { return f.filename() == "summary.json"; });
