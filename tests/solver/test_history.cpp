@@ -219,6 +219,30 @@ TEST_CASE("a particle whose position became NaN stops the run (the skin check ke
   CHECK_THROWS(sim.run(10));
 }
 
+TEST_CASE("a sphere driven through a wall stops the run at the next rebuild, naming it") {
+  const Material m = Material::table1_iron();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem start;
+  start.add(Vec3(0.3e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  start.add(Vec3(0.7e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  SimulationConfig config;
+  config.dt = 1e-8;
+  config.gravity = Vec3::Zero();
+  Simulation<HertzModel> sim({m}, 0, start, box, config);
+  sim.run(10);
+  // Set past the floor as one step far too long for its speed would leave it.
+  const std::size_t q = sim.particles().id[0] == 1 ? 0 : 1;
+  sim.particles().position[q].z() = -0.1e-3;
+  std::string what;
+  try {
+    sim.run(10);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  CHECK(what == "particle id 1 left the box in step 11: its centre z = -0.0001 m is beyond the wall at 0 m "
+                "(the run diverged; try a smaller dt)");
+}
+
 TEST_CASE("a vdW cut-off factor that would leave touching pairs unlisted is refused by the solver") {
   const Material m = Material::table1_iron();
   const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};

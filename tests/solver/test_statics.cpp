@@ -132,4 +132,8 @@ TEST_CASE("bad set-up input is refused with an InputError naming the field") {
   bad_material.material[1] = 7;
   CHECK(message(good, bad_material, 0, box).find("material") != std::string::npos);
   CHECK(message(good, p, 0, Box{Vec3::Zero(), Vec3(1e-3, 0, 1e-3)}).find("box") != std::string::npos);
+  ParticleSystem outside = p;
+  outside.position[1].z() = 1.2e-3;
+  CHECK(message(good, outside, 0, box) ==
+        "particle id 1 position z = 0.0012: centre outside the box [0, 0.001] m");
 }

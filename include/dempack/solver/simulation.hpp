@@ -466,6 +466,10 @@ class Simulation {
       require(p.radius[q] > 0 && std::isfinite(p.radius[q]), who + " radius", p.radius[q], "must be > 0");
       require(p.mass[q] > 0 && std::isfinite(p.mass[q]), who + " mass", p.mass[q], "must be > 0");
       require(p.position[q].allFinite(), who + " position", p.position[q].norm(), "must be finite");
+      for (int a = 0; a < 3; ++a)
+        require(p.position[q][a] >= box_.lo[a] && p.position[q][a] <= box_.hi[a],
+                who + " position " + "xyz"[a], p.position[q][a],
+                "centre outside the box [" + format_value(box_.lo[a]) + ", " + format_value(box_.hi[a]) + "] m");
       require(p.velocity[q].allFinite() && p.omega[q].allFinite(), who + " velocity", p.velocity[q].norm(),
               "must be finite");
     }
@@ -529,6 +533,10 @@ class Simulation {
   void refresh_pairs() {
     const auto& p = particles_;
     const std::size_t pairs = list_.size();
+    // A pair's two force slots are numbered 2k and 2k + 1 in 32 bits (Incidence).
+    if (pairs > std::numeric_limits<std::uint32_t>::max() / 2)
+      throw std::runtime_error("the neighbour list holds " + std::to_string(pairs) +
+                               " pairs: more than the 32-bit force-slot indices address (2^31 - 1)");
     pairs_.refresh(
         p, list_, table_.data(), [&](std::uint32_t i, std::uint32_t j) { return reach(i, j); },
         [&](std::uint32_t i, std::uint32_t j) { return param_index(p.material[i], p.material[j]); });
@@ -570,10 +578,29 @@ class Simulation {
     v.swap(out);
   }
 
+  /// A centre beyond a wall plane went through the wall: an overlap above the radius, which only a
+  /// time step far too large for the impact speed (or a diverged run) gives. Stopped here, at the
+  /// rebuild that its motion triggers, before the wall's force throws it back at any speed and the
+  /// cell grid stretches over its path. Non-finite positions are left to the grid's own message.
+  void require_inside_box() const {
+    const auto& p = particles_;
+    for (std::size_t q = 0; q < p.size(); ++q)
+      for (int a = 0; a < 3; ++a) {
+        const double x = p.position[q][a];
+        if (!std::isfinite(x) || (x >= box_.lo[a] && x <= box_.hi[a])) continue;
+        const bool low = x < box_.lo[a];
+        throw std::runtime_error("particle id " + std::to_string(p.id[q]) + " left the box in step " +
+                                 std::to_string(steps_ + 1) + ": its centre " + "xyz"[a] + " = " + format_value(x) +
+                                 " m is beyond the wall at " + format_value(low ? box_.lo[a] : box_.hi[a]) +
+                                 " m (the run diverged; try a smaller dt)");
+      }
+  }
+
   /// Sorts the particles by cell, builds the list, carries the history over.
   void rebuild_now() {
     auto& p = particles_;
     const std::size_t n = p.size();
+    require_inside_box();
     // The old pairs' history in key order, taken while the old indices are still valid. LIGGGHTS
     // 3.8 mode keeps only the pairs that touch now; the default mode keeps all (a pair that does not
     // touch has an empty history already).
