@@ -27,6 +27,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <dempack/core/text.hpp>
 #include <dempack/io/atomic_file.hpp>
@@ -73,6 +74,8 @@ void study_help() {
       "  --jobs K               K runs side by side (default 1), the cores split between them\n"
       "  --threads N            OpenMP threads per run (default: cores / jobs)\n"
       "  --print                list the selected runs with their folders and exit\n"
+      "  --status               the selected runs' state (finished, started, not started) and the cells that\n"
+      "                         lack replicates, read from DIR without writing; safe while the study runs\n"
       "  --report               write the report from the finished runs, run nothing\n"
       "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
       "Each run is DIR/scenarios/<folder>/ (rerun or inspect it alone with dempack pack); its log is\n"
@@ -309,6 +312,72 @@ void check_records(const std::vector<const StudyRun*>& runs, const fs::path& dir
   throw InputError("scenario", first_folder,
                    first_why + ", not as this study defines it (another dempack version, or an edited scenario)" + also +
                        ". Remove such a folder to run it again, or choose another --out");
+}
+
+/// The last row's simulated time (s) in `folder`'s thermo.csv, NaN without one, and the seconds
+/// since the file was last written, NaN without the file.
+std::pair<double, double> last_thermo(const fs::path& folder) {
+  const fs::path file = folder / "thermo.csv";
+  std::error_code ec;
+  const auto written = fs::last_write_time(file, ec);
+  if (ec) return {NAN, NAN};
+  const double age = std::chrono::duration<double>(fs::file_time_type::clock::now() - written).count();
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const auto cells = study::detail::split_csv_line(last);
+  const double time = cells.size() > 1 ? study::detail::cell_number(cells[1]) : NAN;
+  return {std::isfinite(time) ? time : NAN, age};
+}
+
+/// --status: what each selected run's folder holds, read only (no lock taken, nothing written, so
+/// that it can be asked while the study runs): finished (how and when it stopped, its wall time),
+/// started (its last simulated time, and how long ago its thermo.csv was written: seconds for a run
+/// going now), or not started; a run made otherwise than the study defines it says so. Then the
+/// counts, and the cells that lack some of their selected replicates.
+void print_status(const Study& study, const std::vector<const StudyRun*>& chosen, const fs::path& dir) {
+  const fs::path file = dir / "study.toml";
+  if (fs::exists(file) && study::detail::read_file(file) != study.to_toml())
+    throw InputError("--out", dir.string(), "holds a different study (its study.toml differs from this one's)");
+  std::cout << "# study '" << study.name << "': " << chosen.size() << " of " << study.runs().size()
+            << " runs selected, folder " << dir.string() << "/scenarios/\n";
+  std::size_t finished = 0, started = 0;
+  // Per cell, in grid order: its name, the replicates selected, those finished.
+  std::vector<std::tuple<std::string, std::size_t, std::vector<std::string>>> cells;
+  const auto whole = [](double seconds) { return std::isfinite(seconds) ? std::to_string(std::llround(seconds)) : "?"; };
+  for (const StudyRun* r : chosen) {
+    const fs::path folder = dir / "scenarios" / r->folder;
+    const std::string cell = r->folder.substr(0, r->folder.rfind("_rep"));
+    if (cells.empty() || std::get<0>(cells.back()) != cell) cells.emplace_back(cell, 0, std::vector<std::string>{});
+    ++std::get<1>(cells.back());
+    std::cout << r->index + 1 << " " << r->folder << " ";
+    if (const auto record = study::read_run(folder)) {
+      ++finished;
+      std::get<2>(cells.back()).push_back("rep" + std::to_string(r->replicate));
+      std::cout << "finished: " << record->stop_reason << " at t = " << format_value(record->simulated_time) << " s, "
+                << whole(record->wall_seconds) << " s wall";
+    } else if (fs::exists(folder / "checkpoint.bin") || fs::exists(folder / "thermo.csv")) {
+      ++started;
+      const auto [time, age] = last_thermo(folder);
+      std::cout << "started: t = " << (std::isfinite(time) ? format_value(time) + " s" : "?");
+      if (std::isfinite(age)) std::cout << ", thermo.csv written " << whole(age) << " s ago";
+    } else {
+      std::cout << "not started";
+    }
+    if (const std::string why = made_otherwise(*r, folder); !why.empty())
+      std::cout << " (refused: " << why << ", not as this study defines it)";
+    std::cout << "\n";
+  }
+  std::cout << "# " << finished << " finished, " << started << " started, " << chosen.size() - finished - started
+            << " not started\n";
+  std::size_t complete = 0;
+  for (const auto& [cell, selected, done] : cells) complete += done.size() == selected;
+  std::cout << "# cells: " << complete << " of " << cells.size() << " with all their selected replicates finished\n";
+  for (const auto& [cell, selected, done] : cells)
+    if (done.size() != selected)
+      std::cout << "# cell " << cell << ": " << done.size() << " of " << selected << " finished"
+                << (done.empty() ? "" : " (" + join_first(done, ", ", 1000) + ")") << "\n";
 }
 
 struct Child {
@@ -618,13 +687,13 @@ int run_merge(const Args& a) {
 
 int run_study(const std::vector<std::string>& argv) {
   const Args a(argv, {"--set", "--replicates", "--out", "--only", "--shard", "--jobs", "--threads", "--reading"},
-               {"--quick", "--reduced", "--print", "--report", "--merge", "--no-plots", "--help"});
+               {"--quick", "--reduced", "--print", "--status", "--report", "--merge", "--no-plots", "--help"});
   if (a.has("--help")) {
     study_help();
     return 0;
   }
   if (a.has("--merge")) {
-    for (const char* f : {"--set", "--replicates", "--only", "--shard", "--jobs", "--threads", "--reading", "--quick", "--reduced", "--print", "--report"})
+    for (const char* f : {"--set", "--replicates", "--only", "--shard", "--jobs", "--threads", "--reading", "--quick", "--reduced", "--print", "--status", "--report"})
       if (a.has(f)) throw InputError(f, a.text(f, "1"), "cannot be combined with --merge (it reads the shards' own study)");
     return run_merge(a);
   }
@@ -641,6 +710,12 @@ int run_study(const std::vector<std::string>& argv) {
   const long cores = std::max(1u, std::thread::hardware_concurrency());
   const long threads = a.integer("--threads", std::max(1L, cores / jobs));
   require(threads >= 1 && threads <= 4096, "--threads", static_cast<double>(threads), "must be in [1, 4096]");
+  if (a.has("--status") && (a.has("--print") || a.has("--report")))
+    throw InputError("--status", "1", std::string("cannot be combined with ") + (a.has("--print") ? "--print" : "--report"));
+  if (a.has("--status")) {
+    print_status(study, chosen, dir);
+    return 0;
+  }
   if (a.has("--print")) {
     std::cout << "# study '" << study.name << "': " << chosen.size() << " of " << runs.size() << " runs, folder "
               << dir.string() << "/scenarios/\n";

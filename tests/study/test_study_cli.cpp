@@ -364,10 +364,37 @@ TEST_CASE("study: interrupted and started again, it finishes with the same bits"
   const int st = std::system(cmd.c_str());
   CAPTURE(read_text("tiny_int.err"));
   CHECK(st != 0);   // interrupted, not finished
+  // --status reads the folder: every run in one of its three states, and the counts add up.
+  const auto status = [&](const std::string& out) {
+    auto a = with_out(out);
+    a.push_back("--status");
+    return run_dempack("study", a);
+  };
+  const auto mid = status("tiny_int");
+  CAPTURE(mid.out);
+  REQUIRE(mid.status == 0);
+  std::size_t finished = 0, started = 0, fresh = 0;
+  for (const auto& l : lines(mid.out)) {
+    if (l.front() == '#') continue;
+    finished += l.find(" finished: ") != std::string::npos;
+    started += l.find(" started: t = ") != std::string::npos;
+    fresh += l.size() > 12 && l.compare(l.size() - 12, 12, " not started") == 0;
+  }
+  CHECK(finished + started + fresh == 4);
+  CHECK(mid.out.find("# " + std::to_string(finished) + " finished, " + std::to_string(started) + " started, " +
+                     std::to_string(fresh) + " not started\n") != std::string::npos);
   const auto again = run_dempack("study", with_out("tiny_int"));
   CAPTURE(again.err);
   REQUIRE(again.status == 0);
   CHECK(results_without_timing("tiny_int") == results_without_timing("tiny_ref"));
+  const auto end = status("tiny_int");
+  CHECK(end.out.find("# 4 finished, 0 started, 0 not started\n# cells: 2 of 2 with all their selected replicates "
+                     "finished\n") != std::string::npos);
+  // Asked of a folder that holds no study, it says so and makes nothing.
+  fs::remove_all("tiny_none");
+  const auto none = status("tiny_none");
+  CHECK(none.out.find("# 0 finished, 0 started, 4 not started\n") != std::string::npos);
+  CHECK_FALSE(fs::exists("tiny_none"));
 }
 
 TEST_CASE("study: a base scenario file relative to the study file is found again by --merge") {
