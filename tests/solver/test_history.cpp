@@ -204,32 +204,33 @@ TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold bey
   CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
 }
 
-TEST_CASE("a particle whose position became NaN stops the run (the skin check keeps the NaN)") {
+namespace {
+
+/// Two iron spheres apart at rest in a 1 mm box without gravity, after 10 quiet steps: a run to
+/// spoil by hand, as a diverging one would be.
+Simulation<HertzModel> two_spheres_at_rest() {
   const Material m = Material::table1_iron();
-  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
   ParticleSystem start;
   start.add(Vec3(0.3e-3, 0.5e-3, 0.5e-3), 75e-6, m);
   start.add(Vec3(0.7e-3, 0.5e-3, 0.5e-3), 75e-6, m);
   SimulationConfig config;
   config.dt = 1e-8;
   config.gravity = Vec3::Zero();
-  Simulation<HertzModel> sim({m}, 0, start, box, config);
+  Simulation<HertzModel> sim({m}, 0, start, Box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)}, config);
   sim.run(10);
+  return sim;
+}
+
+}  // namespace
+
+TEST_CASE("a particle whose position became NaN stops the run (the skin check keeps the NaN)") {
+  Simulation<HertzModel> sim = two_spheres_at_rest();
   sim.particles().velocity[0].x() = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS(sim.run(10));
 }
 
 TEST_CASE("a sphere driven through a wall stops the run at the next rebuild, naming it") {
-  const Material m = Material::table1_iron();
-  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
-  ParticleSystem start;
-  start.add(Vec3(0.3e-3, 0.5e-3, 0.5e-3), 75e-6, m);
-  start.add(Vec3(0.7e-3, 0.5e-3, 0.5e-3), 75e-6, m);
-  SimulationConfig config;
-  config.dt = 1e-8;
-  config.gravity = Vec3::Zero();
-  Simulation<HertzModel> sim({m}, 0, start, box, config);
-  sim.run(10);
+  Simulation<HertzModel> sim = two_spheres_at_rest();
   // Set past the floor as one step far too long for its speed would leave it.
   const std::size_t q = sim.particles().id[0] == 1 ? 0 : 1;
   sim.particles().position[q].z() = -0.1e-3;
