@@ -485,6 +485,28 @@ TEST_CASE("study: a record made otherwise than the study defines it is refused, 
   CHECK(seen);
 }
 
+TEST_CASE("scripts/embed-study-tables.py puts a report's tables between a document's markers, and refuses one without") {
+  const std::string script = std::string(DEMPACK_SOURCE_DIR) + "/scripts/embed-study-tables.py";
+  const auto embed = [&](const std::string& doc) {
+    const std::string cmd = "/usr/bin/python3 " + dempack::test::shell_quote(script) + " " + doc +
+                            " k embed_tables.md >embed.out 2>&1";
+    return std::system(cmd.c_str());
+  };
+  std::ofstream("embed_tables.md") << "# Study 'x'\n\n2 of 4 runs finished\n\n### Table 2\n| a |\n|---|\n| 0.5 |\n";
+  std::ofstream("embed_doc.md") << "intro\n<!-- begin tables: k -->\nold numbers\n<!-- end tables: k -->\noutro\n";
+  const std::string expected = "intro\n<!-- begin tables: k -->\n\n2 of 4 runs finished\n\n### Table 2\n| a |\n|---|\n"
+                               "| 0.5 |\n\n<!-- end tables: k -->\noutro\n";
+  REQUIRE(embed("embed_doc.md") == 0);
+  CHECK(read_text("embed_doc.md") == expected);
+  REQUIRE(embed("embed_doc.md") == 0);   // again: the same document
+  CHECK(read_text("embed_doc.md") == expected);
+  const std::string without = "intro\n<!-- begin tables: other -->\n<!-- end tables: other -->\n";
+  std::ofstream("embed_other.md") << without;
+  CHECK(embed("embed_other.md") != 0);
+  CHECK(read_text("embed.out").find("needs one '<!-- begin tables: k -->'") != std::string::npos);
+  CHECK(read_text("embed_other.md") == without);
+}
+
 TEST_CASE("scripts/keep-study-records.sh keeps what a study needs to resume and report, and nothing of an unfinished run") {
   const std::string file = write_tiny("tiny_study_keep");
   for (const char* d : {"keep_src", "keep_archive", "keep_restored"}) fs::remove_all(d);
