@@ -314,6 +314,15 @@ void check_records(const std::vector<const StudyRun*>& runs, const fs::path& dir
                        ". Remove such a folder to run it again, or choose another --out");
 }
 
+/// The cells of the last row of `folder`'s thermo.csv (none without the file or a row).
+std::vector<std::string> last_thermo_row(const fs::path& folder) {
+  std::ifstream in(folder / "thermo.csv");
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return study::detail::split_csv_line(last);
+}
+
 /// The last row's simulated time (s) in `folder`'s thermo.csv, NaN without one, and the seconds
 /// since the file was last written, NaN without the file.
 std::pair<double, double> last_thermo(const fs::path& folder) {
@@ -322,11 +331,7 @@ std::pair<double, double> last_thermo(const fs::path& folder) {
   const auto written = fs::last_write_time(file, ec);
   if (ec) return {NAN, NAN};
   const double age = std::chrono::duration<double>(fs::file_time_type::clock::now() - written).count();
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  const auto cells = study::detail::split_csv_line(last);
+  const auto cells = last_thermo_row(folder);
   const double time = cells.size() > 1 ? study::detail::cell_number(cells[1]) : NAN;
   return {std::isfinite(time) ? time : NAN, age};
 }
@@ -433,11 +438,7 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads, RunS
 /// Not the row's own wall_time_left_s, which is sooner where the mean speed is extrapolated to
 /// the paper's threshold: the study's "at most" needs a bound.
 std::pair<double, double> seconds_to_cap(const fs::path& folder, const Scenario& s) {
-  std::ifstream in(folder / "thermo.csv");
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  const auto cells = study::detail::split_csv_line(last);
+  const auto cells = last_thermo_row(folder);
   if (cells.size() < 10) return {NAN, NAN};
   const double time = study::detail::cell_number(cells[1]), rate = study::detail::cell_number(cells[7]);
   if (!(rate > 0)) return {NAN, NAN};
