@@ -270,7 +270,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if (file.empty()) throw InputError("--write-start", file, "needs a file name");
     for (const char* f : {"--state", "--steps", "--dt", "--skin", "--box", "--seed", "--velocities", "--dump", "--tile",
                           "--make-dense-bed"})
-      if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --write-start (use --set particles.seed=N)");
+      if (a.has(f)) throw InputError(f, a.shown(f), "not used with --write-start (use --set particles.seed=N)");
     scenario.validate();
     const Insertion start = initial_state(scenario);
     bench::write_bed(file, bench::Bed{start.particles, start.box},
@@ -293,7 +293,7 @@ int run_bench(const std::vector<std::string>& argv) {
     if (file.empty()) throw InputError("--make-dense-bed", file, "needs a file name");
     for (const char* f : {"--state", "--cohesion", "--steps", "--dt", "--skin", "--box", "--velocities", "--set",
                           "--dump", "--dump-every", "--tile"})
-      if (a.has(f)) throw InputError(f, a.text(f, "(given)"), "not used with --make-dense-bed");
+      if (a.has(f)) throw InputError(f, a.shown(f), "not used with --make-dense-bed");
     const std::string law = a.text("--model", "hertz");
     // The bed settles under the normal law alone (the table's row `law`, "none").
     const AnyModel settling = select_model(law, "none", "--model", "--cohesion");

@@ -48,8 +48,11 @@ class Args {
         if (has_inline) throw InputError(name, inline_value, "this flag takes " + std::to_string(count) + " separate values");
         if (k + count >= args.size())
           throw InputError(name, "(missing)", "this flag needs " + std::to_string(count) + " values");
+        const std::vector<std::string> given(args.begin() + static_cast<long>(k) + 1,
+                                             args.begin() + static_cast<long>(k + count) + 1);
         std::vector<std::string>& v = values_[name];
-        v.assign(args.begin() + static_cast<long>(k) + 1, args.begin() + static_cast<long>(k + count) + 1);
+        if (!v.empty() && v != given) throw given_twice(name, join(v), join(given));
+        v = given;
         k += count;
         continue;
       }
@@ -72,28 +75,34 @@ class Args {
     return it == values_.end() ? std::vector<std::string>{} : it->second;
   }
 
+  /// What was given for a flag, every value, for a message that refuses it ("" when absent).
+  std::string shown(const std::string& name) const { return join(all(name)); }
+
+  /// The value of a flag that takes one (read with text(), number(), integer(), folder()). Given
+  /// twice with two values it is refused: which one a user meant is not ours to guess (a script
+  /// that adds its own --threads after the user's, say). The same value twice is accepted.
   std::string text(const std::string& name, const std::string& fallback) const {
-    const auto it = values_.find(name);
-    return it == values_.end() ? fallback : it->second.back();
+    const std::string* v = single(name);
+    return v == nullptr ? fallback : *v;
   }
 
   double number(const std::string& name, double fallback) const {
-    const auto it = values_.find(name);
-    return it == values_.end() ? fallback : parse_number(name, it->second.back());
+    const std::string* v = single(name);
+    return v == nullptr ? fallback : parse_number(name, *v);
   }
 
   long integer(const std::string& name, long fallback) const {
-    const auto it = values_.find(name);
-    if (it == values_.end()) return fallback;
-    const std::string& s = it->second.back();
+    const std::string* given = single(name);
+    if (given == nullptr) return fallback;
+    const std::string& s = *given;
     char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0') throw InputError(name, s, "not an integer");
     return v;
   }
 
-  /// The `count` values of a multi-value flag as numbers (the last occurrence wins); empty when
-  /// the flag is absent.
+  /// The `count` values of a multi-value flag as numbers (given twice, it must be with the same
+  /// values); empty when the flag is absent.
   std::vector<double> numbers(const std::string& name, std::size_t count) const {
     const auto it = values_.find(name);
     if (it == values_.end()) return {};
@@ -121,6 +130,25 @@ class Args {
   }
 
  private:
+  static InputError given_twice(const std::string& name, const std::string& first, const std::string& second) {
+    return InputError(name, first + ", then " + second, "given twice with different values; give it once");
+  }
+
+  static std::string join(const std::vector<std::string>& v) {
+    std::string out;
+    for (const std::string& s : v) out += (out.empty() ? "" : " ") + s;
+    return out;
+  }
+
+  /// The one value of a single-value flag, nullptr when absent.
+  const std::string* single(const std::string& name) const {
+    const auto it = values_.find(name);
+    if (it == values_.end()) return nullptr;
+    for (const std::string& s : it->second)
+      if (s != it->second.front()) throw given_twice(name, it->second.front(), s);
+    return &it->second.front();
+  }
+
   std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
 };

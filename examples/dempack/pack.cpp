@@ -93,7 +93,7 @@ PackRequest parse_request(const Args& a) {
   PackRequest req;
   if (a.has("--resume")) {
     for (const char* f : {"--preset", "--set", "--out", "--allow-large-dt"})
-      if (a.has(f)) throw InputError(f, a.text(f, "1"), "cannot be combined with --resume (the checkpoint holds the scenario)");
+      if (a.has(f)) throw InputError(f, a.shown(f), "cannot be combined with --resume (the checkpoint holds the scenario)");
     if (!a.positional().empty()) throw InputError("argument", a.positional().front(), "cannot be combined with --resume");
     req.resume = true;
     req.out_dir = a.text("--resume", "");

@@ -695,7 +695,7 @@ int run_study(const std::vector<std::string>& argv) {
   }
   if (a.has("--merge")) {
     for (const char* f : {"--set", "--replicates", "--only", "--shard", "--jobs", "--threads", "--reading", "--quick", "--reduced", "--print", "--status", "--report"})
-      if (a.has(f)) throw InputError(f, a.text(f, "1"), "cannot be combined with --merge (it reads the shards' own study)");
+      if (a.has(f)) throw InputError(f, a.shown(f), "cannot be combined with --merge (it reads the shards' own study)");
     return run_merge(a);
   }
   const Study study = build_study(a);

@@ -112,6 +112,8 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
       // Above a TOML integer: its scenario.toml and checkpoint could not be read back.
       {"--set output.snapshot_every_steps=10000000000000000000", "output.snapshot_every_steps"},
       {"--bogus", "--bogus"},
+      // A single-value flag given twice with two values (the same value twice is accepted).
+      {"--threads 1 --threads 2", "--threads = 1, then 2: given twice with different values"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.args);

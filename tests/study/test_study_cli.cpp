@@ -190,6 +190,9 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--shard", "2/3/4"}, "--shard");
   check({"--shard", "1/2x"}, "--shard");
   check({"--shard", "1/"}, "--shard");
+  // A single-value flag given twice with two values: which one was meant is not guessed.
+  check({"--shard", "1/3", "--shard", "2/3"}, "--shard = 1/3, then 2/3: given twice with different values");
+  check({"--print", "--out", "elsewhere"}, "--out = elsewhere, then study_refused: given twice");
   check({"--print", "--jobs", "-1"}, "--jobs");                // --print checks what a run would
   check({"--print", "--threads", "1x"}, "--threads");
   check({"--replicates", "0"}, "--replicates");
