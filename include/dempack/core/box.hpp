@@ -33,6 +33,17 @@ struct Box {
     return n;
   }
 
+  /// Whether coordinate x on `axis` lies in the box, its faces included (false for NaN).
+  bool contains(int axis, double x) const noexcept { return x >= lo[axis] && x <= hi[axis]; }
+
+  /// Refuses a centre outside the box by the first coordinate out: "`who` position z = V: centre
+  /// outside the box [lo, hi]`unit`". The one set-up check of every layer that takes a bed.
+  void require_inside(const std::string& who, const Vec3& x, const std::string& unit = "") const {
+    for (int a = 0; a < 3; ++a)
+      require(contains(a, x[a]), who + " position " + "xyz"[a], x[a],
+              "centre outside the box [" + format_value(lo[a]) + ", " + format_value(hi[a]) + "]" + unit);
+  }
+
   void validate() const {
     static const char* names[3] = {"box.x", "box.y", "box.z"};
     for (int a = 0; a < 3; ++a)

@@ -73,11 +73,7 @@ struct Packing {
     for (std::size_t k = 0; k < size(); ++k) {
       const std::string who = "particle " + std::to_string(id[k]);
       require(radius[k] > 0 && std::isfinite(radius[k]), who + " radius", radius[k], "must be > 0");
-      for (int a = 0; a < 3; ++a) {
-        const double x = position[k][a];
-        require(std::isfinite(x) && x >= box.lo[a] && x <= box.hi[a], who + " position " + "xyz"[a], x,
-                "centre outside the box [" + format_value(box.lo[a]) + ", " + format_value(box.hi[a]) + "]");
-      }
+      box.require_inside(who, position[k]);
     }
     if (net_contact_force)
       require(net_contact_force->size() == size(), "packing.net_contact_force",

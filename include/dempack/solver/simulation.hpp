@@ -466,10 +466,7 @@ class Simulation {
       require(p.radius[q] > 0 && std::isfinite(p.radius[q]), who + " radius", p.radius[q], "must be > 0");
       require(p.mass[q] > 0 && std::isfinite(p.mass[q]), who + " mass", p.mass[q], "must be > 0");
       require(p.position[q].allFinite(), who + " position", p.position[q].norm(), "must be finite");
-      for (int a = 0; a < 3; ++a)
-        require(p.position[q][a] >= box_.lo[a] && p.position[q][a] <= box_.hi[a],
-                who + " position " + "xyz"[a], p.position[q][a],
-                "centre outside the box [" + format_value(box_.lo[a]) + ", " + format_value(box_.hi[a]) + "] m");
+      box_.require_inside(who, p.position[q], " m");
       require(p.velocity[q].allFinite() && p.omega[q].allFinite(), who + " velocity", p.velocity[q].norm(),
               "must be finite");
     }
@@ -587,7 +584,7 @@ class Simulation {
     for (std::size_t q = 0; q < p.size(); ++q)
       for (int a = 0; a < 3; ++a) {
         const double x = p.position[q][a];
-        if (!std::isfinite(x) || (x >= box_.lo[a] && x <= box_.hi[a])) continue;
+        if (!std::isfinite(x) || box_.contains(a, x)) continue;
         const bool low = x < box_.lo[a];
         throw std::runtime_error("particle id " + std::to_string(p.id[q]) + " left the box in step " +
                                  std::to_string(steps_ + 1) + ": its centre " + "xyz"[a] + " = " + format_value(x) +
