@@ -31,7 +31,7 @@ void analyze_help() {
                "      [fx fy fz] [mass]; the last snapshot is read). Lengths in m, forces in N.\n"
                "  --box XLO XHI YLO YHI ZLO ZHI   the container walls (overrides the file's box)\n"
                "  --out DIR                    output folder (default analysis/<file stem>)\n"
-               "  --contact-factor F           contact when distance < F (r_i + r_j) (default 1.01)\n"
+               "  --contact-factor F           contact when distance < F (r_i + r_j), F in [1, 2] (default 1.01)\n"
                "  --margin D                   bulk-porosity margin, mean diameters (default 2)\n"
                "  --rdf-max D --rdf-bin D      g(r) range and bin, mean diameters (default 5, 0.02)\n"
                "  --profile-bin D              phi(z) bin, mean diameters (default 0.05)\n"
@@ -40,7 +40,8 @@ void analyze_help() {
                "  --gravity GX GY GZ           subtract m g from the file's forces (LIGGGHTS dumps\n"
                "                               include gravity in fx fy fz), m/s^2\n"
                "  --density RHO                particle density for m when the file has no mass, kg/m^3\n"
-               "  --no-particles               do not write particles.csv\n";
+               "  --no-particles               do not write particles.csv\n"
+               "  --no-plots                   no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n";
 }
 
 std::string fixed(double v, int digits) {
@@ -116,7 +117,8 @@ int run_analyze(const std::vector<std::string>& argv) {
   const long bins = a.integer("--force-bins", static_cast<long>(o.force_bins));
   o.write_particles = !a.has("--no-particles");
   // Checks name the flag the user typed, before the file is read.
-  require(o.contact_factor >= 1, "--contact-factor", o.contact_factor, "must be >= 1");
+  require(o.contact_factor >= 1 && o.contact_factor <= 2, "--contact-factor", o.contact_factor,
+          "must be in [1, 2] (as pack's analysis.contact_factor)");
   require(o.margin_diameters >= 0, "--margin", o.margin_diameters, "must be >= 0");
   require(o.rdf_bin_diameters > 0, "--rdf-bin", o.rdf_bin_diameters, "must be > 0");
   require(o.rdf_max_diameters > o.rdf_bin_diameters, "--rdf-max", o.rdf_max_diameters, "must be larger than --rdf-bin");

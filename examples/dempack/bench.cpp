@@ -203,9 +203,10 @@ json::Value time_solver(bench::Bed&& bed, const Material& m, const SimulationCon
   return out;
 }
 
-/// Refuses a bed that no timed run should start from: a sphere wider than the box, or two spheres
-/// overlapping by more than 5% of the smaller radius (a settled bed's overlaps are about 1e-4 of
-/// it; one of 5% holds an elastic energy that throws the bed apart in the first steps).
+/// Refuses a bed that no timed run should start from: a sphere wider than the box, or a sphere
+/// overlapping another sphere or a wall by more than 5% of the smaller radius (a settled bed's
+/// overlaps are about 1e-4 of it; one of 5% holds an elastic energy that throws the bed apart in
+/// the first steps).
 void check_bed(const bench::Bed& bed, const std::string& state) {
   const ParticleSystem& p = bed.particles;
   const double narrowest = bed.box.extent().minCoeff();
@@ -216,6 +217,14 @@ void check_bed(const bench::Bed& bed, const std::string& state) {
                        "sphere id " + std::to_string(p.id[q]) + " (R = " + format_value(p.radius[q]) +
                            " m) is wider than the box's narrowest extent, " + format_value(narrowest) + " m");
     r_max = std::max(r_max, p.radius[q]);
+    for (int w = 0; w < Box::wall_count; ++w) {
+      const double into = (p.radius[q] - bed.box.wall_distance(w, p.position[q])) / p.radius[q];
+      if (into > 0.05)
+        throw InputError("--state", state,
+                         "sphere id " + std::to_string(p.id[q]) + " overlaps the " + (w & 1 ? "upper " : "lower ") +
+                             "xyz"[w >> 1] + " wall by " + format_value(into) +
+                             " of its radius (more than 0.05): not a bed to start from");
+    }
   }
   double worst = 0;
   std::size_t wi = 0, wj = 0;
@@ -244,7 +253,8 @@ int run_bench(const std::vector<std::string>& argv) {
   const long seed = a.integer("--seed", 1);
   if (seed < 0) throw InputError("--seed", a.text("--seed", ""), "must be >= 0");
   const long threads = a.integer("--threads", 0);
-  if (threads < 0 || threads > 1024) throw InputError("--threads", a.text("--threads", ""), "must be in [1, 1024]");
+  if (threads < 0 || threads > 1024)
+    throw InputError("--threads", a.text("--threads", ""), "must be in [0, 1024] (0 = OpenMP's default)");
 #if defined(_OPENMP)
   if (threads > 0) omp_set_num_threads(static_cast<int>(threads));
   const int threads_used = omp_get_max_threads();
@@ -268,16 +278,19 @@ int run_bench(const std::vector<std::string>& argv) {
   if (a.has("--write-start")) {
     const std::string file = a.text("--write-start", "");
     if (file.empty()) throw InputError("--write-start", file, "needs a file name");
-    for (const char* f : {"--state", "--steps", "--dt", "--skin", "--box", "--seed", "--velocities", "--dump", "--tile",
-                          "--make-dense-bed"})
+    for (const char* f : {"--state", "--model", "--cohesion", "--threads", "--steps", "--dt", "--skin", "--box",
+                          "--seed", "--velocities", "--dump", "--dump-every", "--tile", "--balance-every",
+                          "--allow-large-dt", "--make-dense-bed"})
       if (a.has(f)) throw InputError(f, a.shown(f), "not used with --write-start (use --set particles.seed=N)");
+    require_writable_file("--write-start", file);
     scenario.validate();
     const Insertion start = initial_state(scenario);
     bench::write_bed(file, bench::Bed{start.particles, start.box},
                      "initial state of `dempack pack`'s default scenario (" + std::to_string(start.particles.size()) +
                          " spheres, seed " + std::to_string(scenario.particles.seed) + ", porosity " +
                          std::to_string(start.porosity) + "), by `dempack bench --write-start`, dempack " +
-                         std::string(version_string));
+                         std::string(version_string),
+                     "--write-start");
     json::Value out{json::Object{}};
     out.set("start", file);
     out.set("particles", start.particles.size());
@@ -292,8 +305,9 @@ int run_bench(const std::vector<std::string>& argv) {
     const std::string file = a.text("--make-dense-bed", "");
     if (file.empty()) throw InputError("--make-dense-bed", file, "needs a file name");
     for (const char* f : {"--state", "--cohesion", "--steps", "--dt", "--skin", "--box", "--velocities", "--set",
-                          "--dump", "--dump-every", "--tile"})
+                          "--dump", "--dump-every", "--tile", "--balance-every", "--allow-large-dt"})
       if (a.has(f)) throw InputError(f, a.shown(f), "not used with --make-dense-bed");
+    require_writable_file("--make-dense-bed", file);
     const std::string law = a.text("--model", "hertz");
     // The bed settles under the normal law alone (the table's row `law`, "none").
     const AnyModel settling = select_model(law, "none", "--model", "--cohesion");
@@ -306,7 +320,8 @@ int run_bench(const std::vector<std::string>& argv) {
     bench::write_bed(file, bed,
                      "dense bed: the paper's case (4500 x 75 um Table 1 iron, 6 x 6 mm box) settled under " + law +
                          " by `dempack bench --make-dense-bed FILE --model " + law + "` (seed " + std::to_string(seed) +
-                         ", dempack " + std::string(version_string) + ")");
+                         ", dempack " + std::string(version_string) + ")",
+                     "--make-dense-bed");
     json::Value out{json::Object{}};
     out.set("dense_bed", file);
     out.set("model", law);
@@ -336,9 +351,10 @@ int run_bench(const std::vector<std::string>& argv) {
   if (a.has("--box")) {
     const auto v = a.numbers("--box", 6);
     box = Box{Vec3(v[0], v[2], v[4]), Vec3(v[1], v[3], v[5])};
-    if (!(box->hi.array() > box->lo.array()).all())
-      throw InputError("--box", "(given)", "each upper bound must exceed its lower bound");
-    if (state == "dense" || state == "dilute") throw InputError("--box", "(given)", "only used with --state FILE");
+    for (int ax = 0; ax < 3; ++ax)
+      require(box->hi[ax] > box->lo[ax], "--box", box->hi[ax] - box->lo[ax],
+              std::string("the ") + "xyz"[ax] + " extent (hi - lo) must be > 0");
+    if (state == "dense" || state == "dilute") throw InputError("--box", a.shown("--box"), "only used with --state FILE");
   }
   const AnyModel chosen = select_model(model, cohesion, "--model", "--cohesion");
 
@@ -352,6 +368,9 @@ int run_bench(const std::vector<std::string>& argv) {
   if (dump.every > 0 && dump.pattern.find('*') == std::string::npos)
     throw InputError("--dump", dump.pattern, "needs a `*` (the step) with --dump-every");
   if (a.has("--dump-every") && dump.pattern.empty()) throw InputError("--dump-every", a.text("--dump-every", ""), "needs --dump");
+  if (!dump.pattern.empty()) require_writable_file("--dump", dump.pattern);
+  if (a.has("--seed") && state != "dilute")
+    throw InputError("--seed", a.text("--seed", ""), "only used with --state dilute and --make-dense-bed (a bed file is its own state)");
   if (a.has("--velocities") && (state == "dense" || state == "dilute"))
     throw InputError("--velocities", a.text("--velocities", ""), "only used with --state FILE");
   bench::Bed bed;

@@ -31,6 +31,7 @@
 #include <dempack/setup/random.hpp>
 #include <dempack/solver/simulation.hpp>
 #include <dempack/walls/box.hpp>
+#include <dempack/io/input_file.hpp>
 
 namespace dempack::bench {
 
@@ -116,8 +117,7 @@ inline Bed tiled(const Bed& bed, int nx, int ny, const Material& m) {
 /// sphere, ids as in the bed file, '#' comments. A sphere not listed stays at rest; an unknown or
 /// repeated id, a short line or a token that is not a finite number is refused (InputError).
 inline void read_velocities(const std::filesystem::path& file, Bed& bed) {
-  std::ifstream in(file);
-  if (!in) throw InputError("--velocities", file.string(), "cannot be read");
+  std::ifstream in = io::open_input_file("--velocities", file, "velocities file");
   std::map<std::uint32_t, std::size_t> index;
   for (std::size_t q = 0; q < bed.particles.size(); ++q) index[bed.particles.id[q]] = q;
   std::vector<bool> seen(bed.particles.size(), false);
@@ -147,9 +147,11 @@ inline void read_velocities(const std::filesystem::path& file, Bed& bed) {
 }
 
 /// Writes a bed as text: a comment header, the box line, then `id x y z r` with 17 digits.
-inline void write_bed(const std::filesystem::path& file, const Bed& bed, const std::string& comment) {
+/// `flag` names the option that chose the file, for the message when it cannot be written.
+inline void write_bed(const std::filesystem::path& file, const Bed& bed, const std::string& comment,
+                      const std::string& flag) {
   std::ofstream os(file);
-  if (!os) throw InputError("--make-dense-bed", file.string(), "cannot be written");
+  if (!os) throw InputError(flag, file.string(), "cannot be written");
   os << "# " << comment << "\n";
   os << "# id x y z r (m), at rest\n";
   os << std::setprecision(17);

@@ -13,6 +13,8 @@
 #include <system_error>
 #include <vector>
 
+#include <unistd.h>
+
 #include <dempack/core/error.hpp>
 
 namespace dempack::cli {
@@ -48,6 +50,9 @@ class Args {
         if (has_inline) throw InputError(name, inline_value, "this flag takes " + std::to_string(count) + " separate values");
         if (k + count >= args.size())
           throw InputError(name, "(missing)", "this flag needs " + std::to_string(count) + " values");
+        for (std::size_t v = k + 1; v <= k + count; ++v)
+          if (args[v].rfind("--", 0) == 0)
+            throw InputError(name, args[v], "this flag needs " + std::to_string(count) + " values, and this word is a flag");
         const std::vector<std::string> given(args.begin() + static_cast<long>(k) + 1,
                                              args.begin() + static_cast<long>(k + count) + 1);
         std::vector<std::string>& v = values_[name];
@@ -62,6 +67,11 @@ class Args {
         continue;
       }
       if (k + 1 >= args.size()) throw InputError(name, "(missing)", "this flag needs a value");
+      // `--out --force` is a forgotten value, not a folder named "--force"; such a value can still
+      // be given inline (--out=--force).
+      if (args[k + 1].rfind("--", 0) == 0)
+        throw InputError(name, args[k + 1], "this flag needs a value, and the next word is a flag (give it as " + name +
+                                                "=VALUE if that is the value)");
       values_[name].push_back(args[++k]);
     }
   }
@@ -160,6 +170,19 @@ inline void make_output_folder(const std::filesystem::path& dir, std::string_vie
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw InputError(field, dir.string(), "cannot be made a folder: " + (ec ? ec.message() : "a file is there"));
+}
+
+/// Refuses, as bad input naming `field`, an output file that could not be written: a folder, or one
+/// in a folder that does not exist or is not writable. Checked before the work that produces it,
+/// so that minutes of settling or timing are not thrown away at the end.
+inline void require_writable_file(std::string_view field, const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(field, file.string(), "is a folder, not a file to write");
+  const std::filesystem::path parent = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  if (!std::filesystem::is_directory(parent, ec))
+    throw InputError(field, file.string(), "cannot be written: no folder " + parent.string());
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw InputError(field, file.string(), "cannot be written: the folder " + parent.string() + " is not writable");
 }
 
 }  // namespace dempack::cli

@@ -76,9 +76,13 @@ void pack_help() {
       "  --resume DIR           continue the run in DIR from its last checkpoint\n"
       "  --allow-large-dt       accept dt above 0.3 Rayleigh times\n"
       "  --threads N            OpenMP threads (results do not depend on it)\n"
-      "  --force                reuse an output folder that holds an unfinished run\n"
+      "  --force                reuse an output folder that holds an earlier run, finished or not: its\n"
+      "                         results are replaced\n"
+      "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
       "  --stop-after-steps N   stop as if interrupted after N steps (checkpoint written; for testing resume)\n"
-      "Writes DIR/summary.json, thermo.csv, particles_*.vtp + particles.pvd, checkpoint.bin and the analysis CSVs.\n";
+      "Writes DIR/summary.json, thermo.csv, particles_*.vtp + particles.pvd, checkpoint.bin and the analysis CSVs.\n"
+      "Exit status: 0 done, 2 bad input (nothing run), 75 the folder is in use by another dempack pack,\n"
+      "128 + N stopped by signal N (resume with --resume DIR).\n";
 }
 
 struct PackRequest {

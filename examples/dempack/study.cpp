@@ -66,6 +66,7 @@ void study_help() {
       "  --reduced              the paper's physics on the default scenario's box: 1000 particles, stopped when\n"
       "                         settled (docs/STOPPING.md) or at 0.2 s\n"
       "  --set section.key=V    override a value of every scenario (repeatable; after --quick/--reduced)\n"
+      "  --allow-large-dt       accept a dt above the stable limit in every run (--set run.allow_large_dt=true)\n"
       "  --replicates K         K seeds per grid point (particles.seed, +1, ...); reports mean and 95% CI\n"
       "  --out DIR              study folder (default runs/study-<name>)\n"
       "  --only key=value       only the runs with that value (repeatable: the same key ORs, different keys AND);\n"
@@ -73,10 +74,10 @@ void study_help() {
       "  --shard i/n            only the i-th of n disjoint shares of the runs (i = 1..n; for a cluster)\n"
       "  --jobs K               K runs side by side (default 1), the cores split between them\n"
       "  --threads N            OpenMP threads per run (default: cores / jobs)\n"
-      "  --print                list the selected runs with their folders and exit\n"
+      "  --print                list the selected runs with their folders and exit (after the checks of a run)\n"
       "  --status               the selected runs' state (finished, started, not started) and the cells that\n"
       "                         lack replicates, read from DIR without writing; safe while the study runs\n"
-      "  --report               write the report from the finished runs, run nothing\n"
+      "  --report               write the report from every finished run, run nothing (no --only, --shard)\n"
       "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
       "Each run is DIR/scenarios/<folder>/ (rerun or inspect it alone with dempack pack); its log is\n"
       "DIR/logs/<folder>.log. Interrupted (Ctrl-C) or killed, the same command continues where it stopped.\n"
@@ -146,6 +147,11 @@ std::vector<const StudyRun*> select(const Study& study, const std::vector<StudyR
   std::vector<const StudyRun*> share;
   for (std::size_t k = 0; k < kept.size(); ++k)
     if (k % sel.shards == sel.shard - 1) share.push_back(kept[k]);
+  // More shards than runs: a cluster task with nothing to do is a mistake in the array's size.
+  if (share.empty())
+    throw InputError("--shard", std::to_string(sel.shard) + "/" + std::to_string(sel.shards),
+                     "selects none of the " + std::to_string(kept.size()) + " runs (use at most " +
+                         std::to_string(kept.size()) + " shards)");
   return share;
 }
 
@@ -194,6 +200,8 @@ Study build_study(const Args& a) {
                                          axis.name + "=<label> to choose its values");
     study.set.push_back(s);
   }
+  // As `dempack pack --allow-large-dt`, for every run (what the time-step refusal advises).
+  if (a.has("--allow-large-dt")) study.set.push_back("run.allow_large_dt=true");
   if (a.has("--replicates")) {
     const long k = a.integer("--replicates", 1);
     require(k >= 1 && k <= 1000, "--replicates", static_cast<double>(k), "must be in [1, 1000]");
@@ -688,13 +696,15 @@ int run_merge(const Args& a) {
 
 int run_study(const std::vector<std::string>& argv) {
   const Args a(argv, {"--set", "--replicates", "--out", "--only", "--shard", "--jobs", "--threads", "--reading"},
-               {"--quick", "--reduced", "--print", "--status", "--report", "--merge", "--no-plots", "--help"});
+               {"--quick", "--reduced", "--print", "--status", "--report", "--merge", "--no-plots", "--allow-large-dt",
+                "--help"});
   if (a.has("--help")) {
     study_help();
     return 0;
   }
   if (a.has("--merge")) {
-    for (const char* f : {"--set", "--replicates", "--only", "--shard", "--jobs", "--threads", "--reading", "--quick", "--reduced", "--print", "--status", "--report"})
+    for (const char* f : {"--set", "--replicates", "--only", "--shard", "--jobs", "--threads", "--reading", "--quick",
+                          "--reduced", "--print", "--status", "--report", "--allow-large-dt"})
       if (a.has(f)) throw InputError(f, a.shown(f), "cannot be combined with --merge (it reads the shards' own study)");
     return run_merge(a);
   }
@@ -712,11 +722,18 @@ int run_study(const std::vector<std::string>& argv) {
   const long threads = a.integer("--threads", std::max(1L, cores / jobs));
   require(threads >= 1 && threads <= 4096, "--threads", static_cast<double>(threads), "must be in [1, 4096]");
   if (a.has("--status") && (a.has("--print") || a.has("--report")))
-    throw InputError("--status", "1", std::string("cannot be combined with ") + (a.has("--print") ? "--print" : "--report"));
+    throw InputError("--status", a.has("--print") ? "--print" : "--report", "cannot be combined: choose one");
+  if (a.has("--print") && a.has("--report")) throw InputError("--print", "--report", "cannot be combined: choose one");
+  // The report covers every finished run of the study, whatever is selected to run.
+  if (a.has("--report"))
+    for (const char* f : {"--only", "--shard", "--jobs", "--threads"})
+      if (a.has(f))
+        throw InputError(f, a.shown(f), "not used with --report, which reports every finished run of the study");
   if (a.has("--status")) {
     print_status(study, chosen, dir);
     return 0;
   }
+  if (!a.has("--report")) check_runs(chosen);
   if (a.has("--print")) {
     std::cout << "# study '" << study.name << "': " << chosen.size() << " of " << runs.size() << " runs, folder "
               << dir.string() << "/scenarios/\n";
@@ -724,7 +741,6 @@ int run_study(const std::vector<std::string>& argv) {
       std::cout << r->index + 1 << " " << r->folder << " seed " << r->scenario.particles.seed << "\n";
     return 0;
   }
-  if (!a.has("--report")) check_runs(chosen);
   claim_folder(study, dir);
   if (!a.has("--report")) check_records(chosen, dir);
 

@@ -90,6 +90,9 @@ TEST_CASE("dempack analyze: malformed files exit 2 naming the line, bad flags na
   r = analyze({"cli_bad.txt", "--frobnicate", "1"});
   CHECK(r.status == 2);
   CHECK(r.err.find("--frobnicate") != std::string::npos);
+  r = analyze({".", "--box", "0", "1", "0", "1", "0", "1"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("file = .: is a folder, not a packing file") != std::string::npos);
   r = analyze({"no_such_file.txt", "--box", "0", "1", "0", "1", "0", "1"});
   CHECK(r.status == 2);
   CHECK(r.err.find("no_such_file.txt") != std::string::npos);

@@ -79,9 +79,10 @@ TEST_CASE("bench --tile refuses a count that is not a whole number in [1, 1000],
 }
 
 TEST_CASE("bench refuses a bed no run should start from, and a dt above the stable limit, naming them") {
-  // Two spheres overlapping by half a radius; one sphere wider than its box; a dt of 1e-3 s.
+  // Two spheres overlapping by half a radius; one sphere wider than its box; one half in a wall; a dt of 1e-3 s.
   std::ofstream("overlapping_bed.txt") << "box 0 0.004 0 0.004 0 0.004\n0.001 0.001 0.001 0.0001\n0.00115 0.001 0.001 0.0001\n";
   std::ofstream("wide_bed.txt") << "box 0 0.0001 0 0.004 0 0.004\n0.00005 0.002 0.002 0.0001\n";
+  std::ofstream("wall_bed.txt") << "box 0 0.004 0 0.004 0 0.004\n0.00005 0.002 0.002 0.0001\n";   // half in the x = 0 wall
   std::ofstream("fine_bed.txt") << "box 0 0.004 0 0.004 0 0.004\n0.001 0.001 0.001 0.0001\n0.0013 0.001 0.001 0.0001\n";
   const struct {
     std::vector<std::string> args;
@@ -89,7 +90,11 @@ TEST_CASE("bench refuses a bed no run should start from, and a dt above the stab
   } cases[] = {
       {{"--state", "overlapping_bed.txt"}, "overlap by 0.5 of the smaller radius"},
       {{"--state", "wide_bed.txt"}, "wider than the box"},
+      {{"--state", "wall_bed.txt"}, "overlaps the lower x wall by 0.5 of its radius"},
       {{"--state", "fine_bed.txt", "--dt", "1e-3"}, "--dt = 1e-3"},
+      {{"--state", "fine_bed.txt", "--seed", "7"}, "--seed = 7: only used with --state dilute"},
+      {{"--state", "fine_bed.txt", "--dump", "no_such_folder/d.txt"}, "--dump = no_such_folder/d.txt: cannot be written"},
+
   };
   for (const auto& c : cases) {
     std::vector<std::string> args = c.args;
@@ -99,6 +104,13 @@ TEST_CASE("bench refuses a bed no run should start from, and a dt above the stab
     CHECK(r.status == 2);
     CHECK(r.out.empty());
     CHECK(r.err.find(c.expect) != std::string::npos);
+  }
+  // Output files that cannot be written are refused before the work (the settling takes minutes).
+  for (const char* flag : {"--write-start", "--make-dense-bed"}) {
+    const auto r = dempack::test::run_dempack("bench", {flag, "no_such_folder/bed.txt"});
+    CAPTURE(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(std::string(flag) + " = no_such_folder/bed.txt: cannot be written") != std::string::npos);
   }
   const auto ok = dempack::test::run_dempack("bench", {"--state", "fine_bed.txt", "--steps", "1", "--threads", "1"});
   CHECK(ok.status == 0);

@@ -107,13 +107,24 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
       {"--set model.normal=kelvin", "kelvin"},
       {"--set particles.distribution=lognormal", "lognormal"},
       {"--set run.dt=1e-7", "run.dt"},
+      // Under Hooke a fast wall shortens the wall contacts below 10 steps (tests/setup/test_time_step.cpp).
+      {"--set model.normal=hooke --set model.cohesion=sjkr --set wall_material.characteristic_velocity=1e5",
+       "against a wall"},
       {"--set box.x=1e-4", "box.x"},
       {"--set particles.colour=3", "particles.colour"},
       // Above a TOML integer: its scenario.toml and checkpoint could not be read back.
       {"--set output.snapshot_every_steps=10000000000000000000", "output.snapshot_every_steps"},
       {"--bogus", "--bogus"},
+      // A run folder given where a scenario file goes (an ifstream reads a folder as empty).
+      {dir.string(), "scenario = " + dir.string() + ": is a folder, not a scenario file"},
+      // The analysis's limits, refused before the run rather than at its first structure row or
+      // its end (where the run would be lost).
+      {"--set analysis.rdf_bin_diameters=1e-7", "analysis.rdf_bin_diameters = 1e-07: more than 1e6 bins"},
+      {"--set analysis.rdf_bin_diameters=5", "analysis.rdf_bin_diameters = 5: must be in (0, rdf_max_diameters)"},
       // A single-value flag given twice with two values (the same value twice is accepted).
       {"--threads 1 --threads 2", "--threads = 1, then 2: given twice with different values"},
+      // A forgotten value: the next flag is not taken as it.
+      {"--threads --force", "--threads = --force: this flag needs a value, and the next word is a flag"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.args);

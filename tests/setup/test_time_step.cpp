@@ -109,3 +109,28 @@ TEST_CASE("check_time_step under Hooke: at least 10 steps per collision, naming 
   fast.dt = fast.hooke_time / min_steps_per_hooke_collision;   // exactly 10 steps: accepted
   CHECK_NOTHROW(check_time_step(fast, false));
 }
+
+TEST_CASE("check_time_step under Hooke: the smallest particle's wall contact binds where the wall is faster") {
+  Material iron;
+  const TimeStepReport pair_only = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hooke);
+  // Walls of the particles' material: m* = m and R* = R instead of m/2 and R/2 give a k_n 2^0.6 times
+  // the pair's over twice the mass, a contact 2^0.2 times longer; the pair binds.
+  const TimeStepReport same = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hooke, &iron);
+  CHECK_FALSE(same.wall_binds);
+  CHECK(same.hooke_time == pair_only.hooke_time);
+  // A wall of characteristic velocity 1e5 m/s: the contact's V is the mean, 50000.5 m/s, and its
+  // time 4.95e-7 s x 2^0.2 x 50000.5^-0.2 = 6.5e-8 s, 6.5 steps of 1e-8 s: refused, naming the wall.
+  Material fast_wall = iron;
+  fast_wall.characteristic_velocity = 1e5;
+  const TimeStepReport wall = time_step_report(1e-8, 75e-6, iron, 1e-3, 9.81, NormalModelKind::hooke, &fast_wall);
+  CHECK(wall.wall_binds);
+  CHECK(wall.hooke_time == doctest::Approx(4.95e-7 * std::pow(2.0, 0.2) * std::pow(50000.5, -0.2)).epsilon(3e-3));
+  try {
+    check_time_step(wall, false);
+    FAIL("6.5 steps per wall collision were accepted");
+  } catch (const InputError& e) {
+    CHECK(e.field() == "run.dt");
+    CHECK(std::string(e.what()).find("for the smallest particle against a wall") != std::string::npos);
+  }
+  CHECK_NOTHROW(check_time_step(pair_only, false));   // the particles alone would pass
+}

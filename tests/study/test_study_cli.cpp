@@ -196,6 +196,19 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--print", "--jobs", "-1"}, "--jobs");                // --print checks what a run would
   check({"--print", "--threads", "1x"}, "--threads");
   check({"--replicates", "0"}, "--replicates");
+  check({"."}, "study = .: is a folder, not a study file");
+  check({"--print", "--report"}, "--print = --report: cannot be combined");
+  check({"--report", "--only", "radius=75"}, "--only = radius=75: not used with --report");
+  check({"--report", "--jobs", "2"}, "--jobs = 2: not used with --report");
+  check({"--print", "--shard", "61/100"}, "--shard = 61/100: selects none of the 60 runs");
+  check({"--print", "--set", "run.dt=1e-6"}, "run.dt");   // --print checks what a run would
+  check({"--print", "--set", "run.dt=1e-6", "--allow-large-dt", "--merge"}, "cannot be combined with --merge");
+  {
+    // The way out that the time-step refusal names.
+    const auto allowed = run_dempack("study", {"--print", "--set", "run.dt=1e-6", "--allow-large-dt"});
+    CAPTURE(allowed.err);
+    CHECK(allowed.status == 0);
+  }
   check({"--set", "run.dt=1e-6"}, "dt");
   check({"--set", "particles.count=0"}, "particles.count");
   check({"--set", "particles.mean_radius=1e-4"}, "--only radius");   // an axis key: each run sets it

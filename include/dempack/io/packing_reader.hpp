@@ -38,6 +38,7 @@
 #include <dempack/core/packing.hpp>
 #include <dempack/core/vec3.hpp>
 #include <dempack/walls/box.hpp>
+#include <dempack/io/input_file.hpp>
 
 namespace dempack::io {
 
@@ -365,8 +366,7 @@ inline PackingSource read_packing(std::istream& is, const std::string& name, con
 }
 
 inline PackingSource read_packing_file(const std::filesystem::path& path, const PackingReadOptions& o = {}) {
-  std::ifstream is(path);
-  if (!is) throw InputError("file", path.string(), "cannot be opened");
+  std::ifstream is = open_input_file("file", path, "packing file");
   return read_packing(is, path.string(), o);
 }
 

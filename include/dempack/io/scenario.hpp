@@ -35,6 +35,7 @@
 #include <dempack/setup/insertion.hpp>
 #include <dempack/setup/size_distribution.hpp>
 #include <dempack/setup/time_step.hpp>
+#include <dempack/io/input_file.hpp>
 
 namespace dempack {
 
@@ -275,8 +276,12 @@ struct Scenario {
             "analysis.porosity_margin_diameters", analysis.porosity_margin_diameters, "must be >= 0");
     require(analysis.rdf_max_diameters > 0 && std::isfinite(analysis.rdf_max_diameters), "analysis.rdf_max_diameters",
             analysis.rdf_max_diameters, "must be > 0");
-    require(analysis.rdf_bin_diameters > 0 && analysis.rdf_bin_diameters <= analysis.rdf_max_diameters,
-            "analysis.rdf_bin_diameters", analysis.rdf_bin_diameters, "must be in (0, rdf_max_diameters]");
+    // The analysis's own limits (analysis::AnalysisOptions::validate), checked here so that a run
+    // is refused before it starts, not when its first structure row or its final analysis is due.
+    require(analysis.rdf_bin_diameters > 0 && analysis.rdf_bin_diameters < analysis.rdf_max_diameters,
+            "analysis.rdf_bin_diameters", analysis.rdf_bin_diameters, "must be in (0, rdf_max_diameters)");
+    require(analysis.rdf_max_diameters / analysis.rdf_bin_diameters <= 1e6, "analysis.rdf_bin_diameters",
+            analysis.rdf_bin_diameters, "more than 1e6 bins up to rdf_max_diameters");
     require(analysis.force_bins >= 1 && analysis.force_bins <= 1'000'000, "analysis.force_bins",
             static_cast<double>(analysis.force_bins), "must be in [1, 1e6]");
   }
@@ -572,8 +577,7 @@ inline Scenario Scenario::parse_toml(std::string_view text, std::string_view sou
 }
 
 inline Scenario Scenario::parse_toml_file(const std::filesystem::path& path, const Scenario& base) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("scenario", path.string(), "cannot open the scenario file");
+  std::ifstream in = io::open_input_file("scenario", path, "scenario file", std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError("scenario", path.string(), "cannot read the scenario file");
@@ -677,7 +681,7 @@ inline TimeStepReport time_step_report(const Scenario& s, const Insertion& start
   const auto& r = start.particles.radius;
   const double r_min = r.empty() ? s.particles.min_radius() : *std::min_element(r.begin(), r.end());
   return time_step_report(s.run.dt, r_min, s.material, start.box.extent().z(), s.run.gravity,
-                          normal_model_kind(s.model.normal));
+                          normal_model_kind(s.model.normal), &s.wall_material);
 }
 
 }  // namespace dempack

@@ -50,6 +50,7 @@
 
 #include <dempack/core/error.hpp>
 #include <dempack/io/scenario.hpp>
+#include <dempack/io/input_file.hpp>
 
 namespace dempack {
 
@@ -389,8 +390,7 @@ inline Study Study::parse_toml(std::string_view text, std::string_view source, c
 }
 
 inline Study Study::parse_toml_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("study", path.string(), "cannot open the study file");
+  std::ifstream in = io::open_input_file("study", path, "study file", std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
   return parse_toml(text.str(), path.string(), path.parent_path());

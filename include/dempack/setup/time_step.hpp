@@ -9,7 +9,9 @@
 //     t_H = 2.8682 (m*^2 / (R* Y*^2 v))^(1/5);
 //   Hooke (damped) collision time of the same pair, pi / (omega_0 sqrt(1 - beta^2)),
 //   omega_0 = sqrt(k_n / m*), which does not depend on the impact speed.
-// The particle-wall times (m* = m, R* = R) are longer, so the pair of smallest particles binds.
+// The particle-wall times (m* = m, R* = R) are longer for walls of the particles' material; a stiffer
+// wall (or one of a higher characteristic velocity) can shorten them below the pair's, so where the
+// wall material is given its contact with the smallest particle is checked as well.
 // dt above 0.3 t_R is refused unless explicitly allowed (the usual guideline is 0.2; the paper's
 // dt = 1e-8 s is 0.123 t_R at R = 75 um). Under Hooke, whose contact time does not grow at low
 // impact speeds as Hertz's does and shrinks as the characteristic velocity grows, a collision must
@@ -61,8 +63,9 @@ struct TimeStepReport {
   double impact_speed = 0;     ///< sqrt(2 g H), m/s
   double rayleigh_time = 0;    ///< s
   double hertz_time = 0;       ///< s, pair of smallest particles at impact_speed (elastic)
-  double hooke_time = 0;       ///< s, pair of smallest particles (damped)
+  double hooke_time = 0;       ///< s, pair of smallest particles (damped), or its wall contact where shorter
   bool hooke = false;          ///< the normal law is Hooke: its collision time is checked too
+  bool wall_binds = false;     ///< hooke_time (and hertz_time) are of the smallest particle against a wall
 
   double rayleigh_fraction() const { return dt / rayleigh_time; }
   double hertz_fraction() const { return dt / hertz_time; }
@@ -70,9 +73,10 @@ struct TimeStepReport {
 };
 
 /// The times of the smallest particle (radius min_radius, m) of `material` falling at most
-/// `fall_height` (m, the box height) under `gravity` (m/s^2, magnitude), contacts under `law`.
+/// `fall_height` (m, the box height) under `gravity` (m/s^2, magnitude), contacts under `law`;
+/// with `wall_material`, the shorter of its pair contact and its contact with such a wall.
 inline TimeStepReport time_step_report(double dt, double min_radius, const Material& material, double fall_height,
-                                       double gravity, NormalModelKind law) {
+                                       double gravity, NormalModelKind law, const Material* wall_material = nullptr) {
   TimeStepReport t;
   t.dt = dt;
   t.hooke = law == NormalModelKind::hooke;
@@ -84,6 +88,18 @@ inline TimeStepReport time_step_report(double dt, double min_radius, const Mater
   t.hertz_time = hertz_collision_time(0.5 * mass, 0.5 * min_radius, pp.young_eff, t.impact_speed);
   t.hooke_time =
       hooke_collision_time(0.5 * mass, 0.5 * min_radius, pp.young_eff, pp.characteristic_velocity, pp.restitution);
+  if (wall_material != nullptr) {
+    const PairProperties pw = PairProperties::make(material, *wall_material);
+    const double hooke_wall =
+        hooke_collision_time(mass, min_radius, pw.young_eff, pw.characteristic_velocity, pw.restitution);
+    const double hertz_wall = hertz_collision_time(mass, min_radius, pw.young_eff, t.impact_speed);
+    // The law in use decides which contact binds; the other time follows the same contact.
+    if (t.hooke ? hooke_wall < t.hooke_time : hertz_wall < t.hertz_time) {
+      t.hooke_time = hooke_wall;
+      t.hertz_time = hertz_wall;
+      t.wall_binds = true;
+    }
+  }
   return t;
 }
 
@@ -96,8 +112,10 @@ inline void check_time_step(const TimeStepReport& t, bool allow_large_dt,
   if (t.hooke && t.dt * min_steps_per_hooke_collision > t.hooke_time)
     throw InputError("run.dt", format_value(t.dt),
                      "gives " + format_value(t.hooke_time / t.dt) + " steps per Hooke collision (t_c = " +
-                         format_value(t.hooke_time) + " s for two of the smallest particles, R = " +
-                         format_value(t.min_radius) + " m; it shrinks as material.characteristic_velocity grows); "
+                         format_value(t.hooke_time) + " s for " +
+                         (t.wall_binds ? "the smallest particle against a wall" : "two of the smallest particles") +
+                         ", R = " + format_value(t.min_radius) +
+                         " m; it shrinks as material.characteristic_velocity grows); "
                          "at least " + format_value(min_steps_per_hooke_collision) +
                          " are needed. Use a smaller dt, or allow it with --allow-large-dt (run.allow_large_dt = true)");
   if (t.dt <= max_fraction * t.rayleigh_time) return;
