@@ -106,14 +106,24 @@ int run_collide(const std::vector<std::string>& argv) {
 
   std::string model_name;
   double pull_off = 0;
-  const ImpactResult r = std::visit(
-      [&](auto tag) {
-        using M = typename decltype(tag)::type;
-        model_name = M::name();
-        pull_off = M::pull_off_force(M::make(m, m, s.options), s.radius, s.wall ? 0.0 : s.radius);
-        return run_impact<M>(s);
-      },
-      chosen);
+  const auto impact = [&]() {
+    try {
+      return std::visit(
+          [&](auto tag) {
+            using M = typename decltype(tag)::type;
+            model_name = M::name();
+            pull_off = M::pull_off_force(M::make(m, m, s.options), s.radius, s.wall ? 0.0 : s.radius);
+            return run_impact<M>(s);
+          },
+          chosen);
+    } catch (const InputError& e) {
+      // run_impact's refusals (before its first step) under the flags that set the field.
+      if (e.field() == "max_time") throw InputError("--max-time", a.text("--max-time", e.value()), e.why());
+      if (e.field() == "dt") throw InputError("--dt", a.text("--dt", e.value()), e.why());
+      throw;
+    }
+  };
+  const ImpactResult r = impact();
 
   json::Value out{json::Object{}};
   out.set("restitution", r.restitution);

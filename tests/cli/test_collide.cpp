@@ -189,6 +189,8 @@ TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in t
       {{"--angle", "95"}, "--angle", "95"},
       {{"--dt", "0"}, "--dt", "0"},
       {{"--dt", "1e-3"}, "--dt", "1e-3"},   // 1e4 Rayleigh times: refused as by pack
+      {{"--max-time", "1e-9"}, "--max-time", "1e-9"},   // ends before the spheres touch: not a capture
+      {{"--dt", "1e-16"}, "--dt", "1e-16"},             // 2e11 steps: refused, not a hang
       {{"--poisson", "0.7"}, "--poisson", "0.7"},
       {{"--young", "-2e11"}, "--young", "-2e11"},
       {{"--density", "nan"}, "--density", "nan"},

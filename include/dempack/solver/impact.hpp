@@ -20,6 +20,9 @@
 
 namespace dempack {
 
+/// The most steps run_impact takes (it refuses a setup that needs more).
+inline constexpr double max_impact_steps = 1e9;
+
 struct ImpactSetup {
   Material material = Material::table1_iron();
   ContactOptions options{};
@@ -129,6 +132,13 @@ ImpactResult run_impact(const ImpactSetup& s) {
   const double y_eff = PairProperties::make(s.material, s.material).young_eff;
   const double t_hertz = 2.8682 * std::pow(mass * mass / (r * y_eff * y_eff * s.speed), 0.2);
   const double t_max = s.max_time > 0 ? s.max_time : 2 * t_touch + 50 * t_hertz + 20 * (gap + range) / s.speed;
+  // Refused before stepping: a run that ends before the spheres meet would read as a capture
+  // (restitution 0, not separated), and one of more than 1e9 steps as a hang.
+  require(s.max_time == 0 || s.max_time > t_touch, "max_time", s.max_time,
+          "ends before the spheres touch (the approach takes " + format_value(t_touch) + " s)");
+  require(t_max / s.dt <= max_impact_steps, "dt", s.dt,
+          "gives " + format_value(t_max / s.dt) + " steps to the end of the run at t = " + format_value(t_max) +
+              " s (at most 1e9; a larger dt, a shorter max_time or a shorter cohesion range)");
   const auto max_steps = static_cast<std::uint64_t>(t_max / s.dt) + 10;
 
   double prev = overlap(sim.particles());
