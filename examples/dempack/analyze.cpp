@@ -148,6 +148,12 @@ int run_analyze(const std::vector<std::string>& argv) {
   const std::filesystem::path out_dir =
       a.has("--out") ? std::filesystem::path(a.folder("--out", "")) : std::filesystem::path("analysis") / file.stem();
 
+  // A `dempack pack` run folder holds its own analysis: writing another over it would make the
+  // run's summary.json that of this file (and the run read as unfinished).
+  for (const char* own : {"scenario.toml", "checkpoint.bin"})
+    if (std::filesystem::exists(out_dir / own))
+      throw InputError("--out", out_dir.string(),
+                       std::string("holds a dempack pack run (its ") + own + "): choose another --out");
   const io::PackingSource src = io::read_packing_file(file, ro);
   if (src.format == "liggghts-dump" && !src.force_source.empty() && !ro.subtract_gravity)
     std::cerr << "dempack analyze: warning: the dump's fx fy fz include gravity (and every fix); the net contact "

@@ -77,7 +77,7 @@ void study_help() {
       "  --print                list the selected runs with their folders and exit (after the checks of a run)\n"
       "  --status               the selected runs' state (finished, started, not started) and the cells that\n"
       "                         lack replicates, read from DIR without writing; safe while the study runs\n"
-      "  --report               write the report from every finished run, run nothing (no --only, --shard)\n"
+      "  --report               write the report from every finished run (whatever --only selects), run nothing\n"
       "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
       "Each run is DIR/scenarios/<folder>/ (rerun or inspect it alone with dempack pack); its log is\n"
       "DIR/logs/<folder>.log. Interrupted (Ctrl-C) or killed, the same command continues where it stopped.\n"
@@ -194,6 +194,7 @@ Study build_study(const Args& a) {
     // The axes are applied after --set: an override of a key that an axis sets would be silently
     // undone in the runs of that axis value.
     const std::string key(Scenario::override_key(s));
+    if (const std::string why = detail::study_owned_key(key); !why.empty()) throw InputError("--set", s, why);
     for (const auto& axis : study.axes)
       if (!axis.key.empty() && axis.key == key)
         throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
@@ -242,6 +243,18 @@ void claim_folder(const Study& study, const fs::path& dir) {
   const fs::path file = dir / "study.toml";
   const std::string text = study.to_toml();
   const bool claimed = fs::exists(file);
+  // An unclaimed folder must be new, or hold no more than what a study makes before its
+  // study.toml (another process of the same study, started at the same moment): a study's
+  // dozens of files are not written among someone else's.
+  if (!claimed && fs::exists(dir)) {
+    if (!fs::is_directory(dir)) throw InputError("--out", dir.string(), "exists and is not a folder");
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name != "scenarios" && name != "logs" && name.rfind("study.toml.", 0) != 0)
+        throw InputError("--out", dir.string(),
+                         "holds '" + name + "' but no study.toml: not a study folder; choose another --out");
+    }
+  }
   if (claimed && study::detail::read_file(file) != text) {
     // A base scenario file is kept by its absolute path: a study folder copied to another machine,
     // or a checkout moved, names a file that is not there any more.
@@ -724,11 +737,11 @@ int run_study(const std::vector<std::string>& argv) {
   if (a.has("--status") && (a.has("--print") || a.has("--report")))
     throw InputError("--status", a.has("--print") ? "--print" : "--report", "cannot be combined: choose one");
   if (a.has("--print") && a.has("--report")) throw InputError("--print", "--report", "cannot be combined: choose one");
-  // The report covers every finished run of the study, whatever is selected to run.
-  if (a.has("--report"))
-    for (const char* f : {"--only", "--shard", "--jobs", "--threads"})
-      if (a.has(f))
-        throw InputError(f, a.shown(f), "not used with --report, which reports every finished run of the study");
+  // The report covers every finished run of the study, whatever is selected to run: the same
+  // command line plus --report is accepted, and says so.
+  if (a.has("--report") && (a.has("--only") || a.has("--shard")))
+    std::cerr << "dempack study: --report covers every finished run of the study; --only and --shard choose the "
+                 "runs to run, not those reported\n";
   if (a.has("--status")) {
     print_status(study, chosen, dir);
     return 0;

@@ -93,6 +93,13 @@ TEST_CASE("dempack analyze: malformed files exit 2 naming the line, bad flags na
   r = analyze({".", "--box", "0", "1", "0", "1", "0", "1"});
   CHECK(r.status == 2);
   CHECK(r.err.find("file = .: is a folder, not a packing file") != std::string::npos);
+  // A pack run's folder holds its own analysis: not written over.
+  std::filesystem::create_directories("cli_pack_run");
+  write("cli_pack_run/scenario.toml", "name = \"x\"\n");
+  r = analyze({"cli_bad.txt", "--box", "0", "1", "0", "1", "0", "1", "--out", "cli_pack_run"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("--out = cli_pack_run: holds a dempack pack run (its scenario.toml)") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists("cli_pack_run/summary.json"));
   r = analyze({"no_such_file.txt", "--box", "0", "1", "0", "1", "0", "1"});
   CHECK(r.status == 2);
   CHECK(r.err.find("no_such_file.txt") != std::string::npos);

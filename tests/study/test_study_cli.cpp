@@ -198,11 +198,24 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--replicates", "0"}, "--replicates");
   check({"."}, "study = .: is a folder, not a study file");
   check({"--print", "--report"}, "--print = --report: cannot be combined");
-  check({"--report", "--only", "radius=75"}, "--only = radius=75: not used with --report");
-  check({"--report", "--jobs", "2"}, "--jobs = 2: not used with --report");
+  // Keys the study sets in each run itself: an override would be silently undone.
+  check({"--print", "--set", "name=foo"}, "--set = name=foo: is set by the study for each run");
+  check({"--print", "--set", "output.out_dir=/tmp/x"}, "--set = output.out_dir=/tmp/x: is set by the study");
+  check({"--print", "--set", "run.threads=7"}, "--set = run.threads=7: is set by the study for each run (its --threads");
   check({"--print", "--shard", "61/100"}, "--shard = 61/100: selects none of the 60 runs");
   check({"--print", "--set", "run.dt=1e-6"}, "run.dt");   // --print checks what a run would
   check({"--print", "--set", "run.dt=1e-6", "--allow-large-dt", "--merge"}, "cannot be combined with --merge");
+  {
+    // A folder of someone else's files is not made a study folder.
+    fs::create_directories("study_foreign");
+    std::ofstream("study_foreign/notes.txt") << "mine";
+    const auto r = run_dempack("study", {"--quick", "--only", "radius=75", "--out", "study_foreign"});
+    CAPTURE(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--out = study_foreign: holds 'notes.txt' but no study.toml") != std::string::npos);
+    CHECK_FALSE(fs::exists("study_foreign/study.toml"));
+    CHECK_FALSE(fs::exists("study_foreign/scenarios"));
+  }
   {
     // The way out that the time-step refusal names.
     const auto allowed = run_dempack("study", {"--print", "--set", "run.dt=1e-6", "--allow-large-dt"});
@@ -307,6 +320,7 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   const auto report = run_dempack("study", report_args);
   CAPTURE(report.err);
   REQUIRE(report.status == 0);
+  CHECK(report.err.find("--report covers every finished run of the study") != std::string::npos);   // args has --only
   const bool warned = report.err.find("figure files drawn for an earlier report") != std::string::npos;
   CHECK(warned == matplotlib_present());
   if (matplotlib_present()) CHECK(is_png(dir / "figures" / "fig05_porosity.png"));
@@ -490,6 +504,7 @@ TEST_CASE("study: a record made otherwise than the study defines it is refused, 
   const auto report = run_dempack("study", report_args);
   CAPTURE(report.err);
   REQUIRE(report.status == 0);
+  CHECK(report.err.find("--report covers every finished run of the study") != std::string::npos);   // args has --only
   CHECK(report.err.find("left out of the report") != std::string::npos);
   const auto results = read_csv(fs::path("tiny_other") / "results.csv");
   bool seen = false;
@@ -587,6 +602,7 @@ TEST_CASE("scripts/keep-study-records.sh keeps what a study needs to resume and 
   const auto report = run_dempack("study", report_args);
   CAPTURE(report.err);
   REQUIRE(report.status == 0);
+  CHECK(report.err.find("--report covers every finished run of the study") != std::string::npos);   // args has --only
   const auto source_rows = read_csv(fs::path("keep_src") / "results.csv");
   const auto restored_rows = read_csv(fs::path("keep_restored") / "results.csv");
   REQUIRE(source_rows.size() == restored_rows.size());

@@ -437,6 +437,16 @@ TEST_CASE("bad study files are refused, naming the key") {
   CHECK(error_of(axis + axis).find("names two axes") != std::string::npos);
   CHECK(error_of("replicates = 0\n" + axis).find("replicates") != std::string::npos);
   CHECK(error_of("name = \"x\"\n[[axis\n").find("malformed TOML") != std::string::npos);
+  // Keys the study sets in every run itself (the override would be undone), in each place an
+  // override can be written; and a seed axis under replicates, which would repeat runs.
+  CHECK(error_of("set = [\"name=foo\"]\n" + axis).find("set = name=foo: is set by the study") != std::string::npos);
+  CHECK(error_of("[[axis]]\nname = \"t\"\nkey = \"run.threads\"\nvalues = [1, 2]\n")
+            .find("axis[1].key run.threads = run.threads=1: is set by the study") != std::string::npos);
+  CHECK(error_of("[[axis]]\nname = \"c\"\n[[axis.condition]]\nlabel = \"x\"\nset = [\"output.out_dir=/tmp/y\"]\n")
+            .find("axis[1].condition x.set = output.out_dir=/tmp/y: is set by the study") != std::string::npos);
+  const std::string seeds = "[[axis]]\nname = \"s\"\nkey = \"particles.seed\"\nvalues = [1, 2]\n";
+  CHECK(error_of("replicates = 2\n" + seeds).find("would repeat runs") != std::string::npos);
+  CHECK(error_of(seeds) == "(no error)");   // one replicate: the axis is the seeds
 }
 
 TEST_CASE("json::parse reads what the writer writes") {

@@ -503,6 +503,18 @@ inline std::string Study::folder_name(const std::vector<std::size_t>& value, std
   return f + "_rep" + std::to_string(replicate);
 }
 
+namespace detail {
+
+/// Why a study cannot take an override of `key`, or "" when it can: each run's name and folder
+/// are the study's, and its thread count is the study's --threads (results do not depend on it).
+inline std::string study_owned_key(std::string_view key) {
+  if (key == "name" || key == "output.out_dir") return "is set by the study for each run (its folder under DIR/scenarios/)";
+  if (key == "run.threads") return "is set by the study for each run (its --threads; results do not depend on it)";
+  return "";
+}
+
+}  // namespace detail
+
 inline void Study::validate_axes() const {
   if (!detail::study_name_ok(name, true)) throw InputError("name", name, "must be non-empty and use only A-Z a-z 0-9 . _ -");
   if (replicates < 1 || replicates > 1000) throw InputError("replicates", std::to_string(replicates), "must be in [1, 1000]");
@@ -535,6 +547,27 @@ inline void Study::validate_axes() const {
       const std::string where = "axis[" + std::to_string(a + 1) + "].condition " + v.label;
       for (const auto& [cond, overrides] : v.when) check_reference(cond, where + ".when");
       for (const auto& cond : v.skip) check_reference(cond, where + ".skip");
+    }
+  // Overrides the study would silently undo, and seeds that the replicates would repeat.
+  const auto check_overrides = [&](const std::vector<std::string>& overrides, const std::string& where) {
+    for (const std::string& o : overrides) {
+      const std::string_view key = Scenario::override_key(o);
+      if (const std::string why = detail::study_owned_key(key); !why.empty()) throw InputError(where, o, why);
+      if (key == "particles.seed" && replicates > 1)
+        throw InputError(where, o,
+                         "the replicates set particles.seed themselves (seed, seed + 1, ...): seeds set here as well "
+                         "would repeat runs; set the first seed in `set`, or use replicates = 1");
+    }
+  };
+  for (const std::string& o : set)
+    if (const std::string why = detail::study_owned_key(Scenario::override_key(o)); !why.empty())
+      throw InputError("set", o, why);
+  for (std::size_t a = 0; a < axes.size(); ++a)
+    for (const auto& v : axes[a].values) {
+      const std::string where = "axis[" + std::to_string(a + 1) + "]" +
+                                (axes[a].key.empty() ? ".condition " + v.label + ".set" : ".key " + axes[a].key);
+      check_overrides(v.set, where);
+      for (const auto& [cond, overrides] : v.when) check_overrides(overrides, where);
     }
 }
 
