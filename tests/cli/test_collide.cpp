@@ -113,9 +113,43 @@ TEST_CASE("collide --angle 60 --wall, gross sliding: spin (5/2) mu (1+e) v_n / R
   REQUIRE(r.status == 0);
   const std::string out = outputs_of(r.out);
   const double vn = v * std::cos(angle), vt = v * std::sin(angle);
-  CHECK(rel(std::abs(number(out, "rebound_omega")), 2.5 * mu * 2 * vn / radius) < 1e-2);
-  CHECK(rel(std::abs(number(out, "tangential_restitution")), 1 - 3.5 * mu * 2 * vn / vt) < 1e-2);
+  CHECK(rel(std::abs(number(out, "rebound_omega")), 2.5 * mu * 2 * vn / radius) < 3e-3);
+  CHECK(rel(std::abs(number(out, "tangential_restitution")), 1 - 3.5 * mu * 2 * vn / vt) < 3e-3);
   CHECK(rel(number(out, "restitution"), 1.0) < 1e-3);
+}
+
+TEST_CASE("collide --angle 60, two spheres in gross sliding: each spins (5/4) mu (1+e) v_n / R, slip ratio 1 - 7/2 mu (1+e) v_n / v_t") {
+  // Between two equal spheres the normal impulse is m* (1+e) v_n with m* = m/2: each sphere gets
+  // half the wall's spin, the relative slip (both spheres' spins and the relative velocity) the
+  // wall's change. The pair's rolling and tangential geometry (w_i - w_j, torques of one sign).
+  const double v = 0.1, mu = 0.1, angle = 60 * pi / 180, radius = 75e-6;
+  const Run r = collide({"--angle", "60", "--friction", "0.1", "--restitution", "1", "--speed", "0.1",
+                         "--rolling-friction", "0"});
+  REQUIRE(r.status == 0);
+  const std::string out = outputs_of(r.out);
+  const double vn = v * std::cos(angle), vt = v * std::sin(angle);
+  CHECK(rel(std::abs(number(out, "rebound_omega")), 1.25 * mu * 2 * vn / radius) < 3e-3);
+  CHECK(rel(std::abs(number(out, "tangential_restitution")), 1 - 3.5 * mu * 2 * vn / vt) < 3e-3);
+  CHECK(rel(number(out, "restitution"), 1.0) < 1e-3);
+}
+
+TEST_CASE("collide --limit-force: the damped Hertz impact without tension returns e_out 0.7626 for 0.75, 0.5503 for 0.5") {
+  // formulas.md 2: F_n clamped at 0 cuts the damping's pull at the end of the contact. The values
+  // are an RK4 integration (step 1e-5 of the contact time) of m* d'' = -max(0, k_n d - gamma_n d'),
+  // which does not depend on the impact speed; velocity Verlet at dt = 1e-9 s gives it to 1e-4.
+  const struct {
+    const char* e_in;
+    double e_out;
+  } cases[] = {{"0.75", 0.7626}, {"0.5", 0.5503}};
+  for (const auto& c : cases) {
+    CAPTURE(c.e_in);
+    const Run r = collide({"--limit-force", "--restitution", c.e_in});
+    REQUIRE(r.status == 0);
+    CHECK(rel(number(outputs_of(r.out), "restitution"), c.e_out) < 5e-4);
+    const Run plain = collide({"--restitution", c.e_in});
+    REQUIRE(plain.status == 0);
+    CHECK(rel(number(outputs_of(plain.out), "restitution"), std::stod(c.e_in)) < 1e-3);
+  }
 }
 
 TEST_CASE("collide --model hooke --cohesion sjkr runs the chosen model and names it") {

@@ -295,4 +295,26 @@ TEST_CASE("jkr impacts with damping: less rebound than the elastic JKR impact, a
   REQUIRE(damped.separated);   // at 3 V_s with e = 0.75 the spheres still part (e about 0.44)
   CHECK(damped.restitution < elastic.restitution - 0.05);
   CHECK_FALSE(jkr_impact(1.1 * vs, false, 0.5, 1e-10).separated);
+  // Far above V_s the adhesion's share of the contact fades (its overlap sqrt(2 pi W a / E*), 8 nm,
+  // against a peak overlap growing as V^0.8) and a -> sqrt(R* delta): the law tends to the damped
+  // Hertz law, which returns e exactly (formulas.md 2). Measured: e_in - e = 0.013, 0.0031, 0.0008
+  // at 100, 1000, 10^4 V_s for e_in = 0.75. A damping coefficient off by a factor of 2, or built on
+  // the wrong contact radius, would not converge to e_in.
+  for (double e_in : {0.75, 0.5}) {
+    CAPTURE(e_in);
+    double shortfall[3];
+    int n = 0;
+    for (double f : {100.0, 1000.0, 10000.0}) {
+      const ImpactResult fast = jkr_impact(f * vs, false, e_in, 1e-10 * 100 / f);   // ~1000 steps in contact
+      REQUIRE(fast.separated);
+      shortfall[n++] = e_in - fast.restitution;
+    }
+    CAPTURE(shortfall[0]);
+    CAPTURE(shortfall[1]);
+    CAPTURE(shortfall[2]);
+    CHECK(shortfall[2] > 0);
+    CHECK(shortfall[2] < 5e-3 * e_in);
+    CHECK(shortfall[0] > 3 * shortfall[1]);   // converging, by about V^-0.6
+    CHECK(shortfall[1] > 3 * shortfall[2]);
+  }
 }

@@ -49,6 +49,7 @@ TEST_CASE("Geometry follows LIGGGHTS: n from j to i, v_n < 0 on approach, slip a
   Vec3 slip = (Vec3(-0.03, 0.02, -0.05) + wi.cross(xc_i)) - (Vec3(0.01, 0, 0.02) + wj.cross(xc_j));
   slip -= slip.dot(n) * n;
   CHECK((g.v_slip - slip).norm() < 1e-14 * slip.norm());
+  CHECK(g.w_rel == wi - wj);   // the spin of i relative to j, which rolling friction resists
   const ContactGeometry w = wall_geometry(Vec3(0, 0, 1), ri - delta, ri, mi, Vec3(0, 0, -0.1), wi, 1e-8);
   CHECK(w.radius_eff == ri);
   CHECK(w.mass_eff == mi);
@@ -162,7 +163,9 @@ TEST_CASE("CDT rolling torque: M = mu_r (k_n delta) R* w_r/|w_r|, tangential par
   ContactModel<Hertz, NoTangential, NoCohesion, RollingCdt>::History h;
   const PairForce f = ContactModel<Hertz, NoTangential, NoCohesion, RollingCdt>::evaluate(p, g, h);
   const NormalResult nr = Hertz::evaluate(p.normal, g);
-  const Vec3 w = g.w_rel;
+  // w_r = w_i - w_j of touching_pair's spins (Eq. 12's omega_ij), written out: the torque opposes
+  // the spin of i relative to j.
+  const Vec3 w = Vec3(100, -300, 50) - Vec3(-20, 40, 10);
   Vec3 M = 0.05 * nr.fn_elastic * g.radius_eff * w / w.norm();   // elastic force only, no damping
   M -= M.dot(g.normal) * g.normal;                                // magnitude fixed before projection
   CHECK((f.torque_i + M).norm() < 1e-13 * M.norm());
