@@ -208,6 +208,34 @@ TEST_CASE("collide reports the pull-off force of vdW (its plateau at h_min) and 
   CHECK(number(outputs_of(none.out), "pull_off_force") == 0.0);
 }
 
+TEST_CASE("collide --cohesion vdw --restitution 1: the attraction is conservative (e = 1, energy kept) and pulls at most its plateau") {
+  // The vdW force depends on the gap alone (clamped at h_min, cut at 100 h_min): what it gives on
+  // approach it takes back on the way out. The largest tension, where the Hertz force has fallen
+  // to zero inside the plateau, is F_vdW(h_min) = the pull-off force, twice as large at a wall (R* = R).
+  for (const bool wall : {false, true}) {
+    CAPTURE(wall);
+    std::vector<std::string> args = {"--cohesion", "vdw", "--restitution", "1"};
+    if (wall) args.push_back("--wall");
+    const Run r = collide(args);
+    REQUIRE(r.status == 0);
+    const std::string out = outputs_of(r.out);
+    CHECK(text(out, "separated") == "true");
+    CHECK(std::abs(number(out, "restitution") - 1) < 2e-4);
+    CHECK(rel(number(out, "energy_after"), number(out, "energy_before")) < 2e-4);
+    const double pull_off = 21.1e-20 * (wall ? 75e-6 : 37.5e-6) / 6e-20;
+    CHECK(rel(number(out, "max_tensile_force"), pull_off) < 1e-3);
+    CHECK(rel(number(out, "max_tensile_force"), number(out, "pull_off_force")) < 1e-9);
+  }
+}
+
+TEST_CASE("collide --wall: the damped Hertz sphere-wall contact lasts 8.68e-7 s and returns e = 0.75 (formulas.md 12)") {
+  const Run r = collide({"--wall"});
+  REQUIRE(r.status == 0);
+  const std::string out = outputs_of(r.out);
+  CHECK(rel(number(out, "restitution"), 0.75) < 2e-3);
+  CHECK(rel(number(out, "contact_duration"), 8.68e-7) < 2e-3);   // printed to 3 digits (RK4: 8.683e-7)
+}
+
 TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in the message, nothing on stdout") {
   struct Bad {
     std::vector<std::string> args;

@@ -39,7 +39,7 @@ ImpactSetup head_on(double speed, double restitution, bool wall, double steps = 
 
 TEST_CASE("Hertz duration coefficient = 2 (15/16)^(2/5) int_0^1 (1 - x^(5/2))^(-1/2) dx = 2.868266") {
   // The constant the duration tests use, checked against its definition. The usual printed
-  // 2.8682 truncates it (2.3e-5 relative, far inside the 1% duration tolerance).
+  // 2.8682 truncates it (2.3e-5 relative, far inside the 0.2% duration tolerance).
   CHECK(relative_error(hertz_duration_coefficient(), hertz_duration_constant) < 1e-6);
 }
 
@@ -47,7 +47,7 @@ TEST_CASE("Hertz with damping returns the input restitution at any impact speed 
   // LIGGGHTS' gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*) makes the damped Hertz oscillator return
   // e exactly, independent of speed. A sqrt(5/3) (no factor 2) coefficient gives e(0.75) = 0.82.
   for (const bool wall : {false, true}) {
-    for (const double e : {0.3, 0.5, 0.75, 0.9}) {
+    for (const double e : {0.1, 0.3, 0.5, 0.75, 0.9}) {
       for (const double v : {0.01, 0.1, 1.0}) {
         const ImpactSetup s = head_on(v, e, wall);
         const ImpactResult r = run_impact<HertzModel>(s);
@@ -74,8 +74,8 @@ TEST_CASE("Hertz elastic impact: duration, peak overlap and energy match Hertz t
       CAPTURE(wall);
       CAPTURE(v);
       REQUIRE(r.separated);
-      CHECK(relative_error(r.contact_duration, hertz_duration(c.r_eff, c.m_eff, c.y_eff, v)) < 1e-2);
-      CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, v)) < 5e-3);
+      CHECK(relative_error(r.contact_duration, hertz_duration(c.r_eff, c.m_eff, c.y_eff, v)) < 2e-3);
+      CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, v)) < 2e-3);
       CHECK(relative_error(r.energy_after, r.energy_before) < 1e-6);
       CHECK(relative_error(r.restitution, 1.0) < 1e-6);
     }
@@ -111,9 +111,9 @@ TEST_CASE("Chung & Ooi (2011) test 1: elastic impact of two glass spheres, peak 
   const ImpactResult r = run_impact<HertzModel>(s);
   CAPTURE(r.max_normal_force);
   CAPTURE(r.max_overlap);
-  CHECK(relative_error(r.max_normal_force, hertz_peak_force(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 1e-2);
-  CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 1e-2);
-  CHECK(relative_error(r.contact_duration, t) < 1e-2);
+  CHECK(relative_error(r.max_normal_force, hertz_peak_force(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
+  CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
+  CHECK(relative_error(r.contact_duration, t) < 2e-3);
 }
 
 TEST_CASE("Chung & Ooi (2011) test 2: elastic impact of an aluminium sphere on a plane, peak force and overlap") {
@@ -136,7 +136,7 @@ TEST_CASE("Chung & Ooi (2011) test 2: elastic impact of an aluminium sphere on a
   const ImpactResult r = run_impact<HertzModel>(s);
   CAPTURE(r.max_normal_force);
   CAPTURE(r.max_overlap);
-  CHECK(relative_error(r.max_normal_force, hertz_peak_force(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 1e-2);
-  CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 1e-2);
-  CHECK(relative_error(r.contact_duration, t) < 1e-2);
+  CHECK(relative_error(r.max_normal_force, hertz_peak_force(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
+  CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
+  CHECK(relative_error(r.contact_duration, t) < 2e-3);
 }

@@ -285,6 +285,9 @@ TEST_CASE("jkr impacts on a wall: capture below the sphere-wall sticking velocit
   const ImpactResult r = jkr_impact(2 * vs, true);
   REQUIRE(r.separated);
   CHECK(r.restitution == doctest::Approx(std::sqrt(1 - 0.25)).epsilon(0.01));
+  // The wall's pull-off force 3/2 pi W R*, with R* = R: twice the pair's.
+  CHECK(r.max_tensile_force == doctest::Approx(Jkr::pull_off_force(params_of(iron()), radius)).epsilon(0.002));
+  CHECK(r.max_tensile_force == doctest::Approx(1.5 * std::numbers::pi * 2 * 0.28 * radius).epsilon(0.002));
 }
 
 TEST_CASE("jkr impacts with damping: less rebound than the elastic JKR impact, and capture at a speed the elastic one survives") {
