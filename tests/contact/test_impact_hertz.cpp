@@ -49,7 +49,9 @@ TEST_CASE("Hertz with damping returns the input restitution at any impact speed 
   for (const bool wall : {false, true}) {
     for (const double e : {0.1, 0.3, 0.5, 0.75, 0.9}) {
       for (const double v : {0.01, 0.1, 1.0}) {
-        const ImpactSetup s = head_on(v, e, wall);
+        // The strongly damped contact's error is first order in dt (velocity Verlet with a
+        // velocity-dependent force): 2.1e-3 of e at e = 0.1 with 1000 steps, 5e-4 with 4000.
+        const ImpactSetup s = head_on(v, e, wall, e < 0.2 ? 4000 : 1000);
         const ImpactResult r = run_impact<HertzModel>(s);
         CAPTURE(wall);
         CAPTURE(e);
