@@ -144,6 +144,8 @@ int run_analyze(const std::vector<std::string>& argv) {
   if (a.has("--density")) {
     ro.density = a.number("--density", 0.0);
     require(*ro.density > 0, "--density", *ro.density, "must be > 0");
+    if (!ro.subtract_gravity)
+      throw InputError("--density", a.text("--density", ""), "only used with --gravity (for m g, where the file has no mass)");
   }
   const std::filesystem::path out_dir =
       a.has("--out") ? std::filesystem::path(a.folder("--out", "")) : std::filesystem::path("analysis") / file.stem();
@@ -154,7 +156,17 @@ int run_analyze(const std::vector<std::string>& argv) {
     if (std::filesystem::exists(out_dir / own))
       throw InputError("--out", out_dir.string(),
                        std::string("holds a dempack pack run (its ") + own + "): choose another --out");
-  const io::PackingSource src = io::read_packing_file(file, ro);
+  const io::PackingSource src = [&] {
+    try {
+      return io::read_packing_file(file, ro);
+    } catch (const InputError& e) {
+      if (e.field() == "density") throw InputError("--density", e.value(), e.why());   // the flag that gives it
+      throw;
+    }
+  }();
+  if (ro.subtract_gravity && src.force_source.empty())
+    std::cerr << "dempack analyze: warning: " << file.string()
+              << " holds no forces: --gravity changes nothing (the net contact force is not reported)\n";
   if (src.format == "liggghts-dump" && !src.force_source.empty() && !ro.subtract_gravity)
     std::cerr << "dempack analyze: warning: the dump's fx fy fz include gravity (and every fix); the net contact "
                  "force of a settled bed is then about 0. Pass --gravity 0 0 -9.81 (with --density or a mass "

@@ -2,6 +2,7 @@
 // A small command-line parser shared by the dempack subcommands. Every flag is declared before
 // it is read, so that an unknown flag or a malformed value is reported (InputError, exit status 2)
 // before any work is done.
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -106,8 +107,10 @@ class Args {
     if (given == nullptr) return fallback;
     const std::string& s = *given;
     char* end = nullptr;
+    errno = 0;
     const long v = std::strtol(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0') throw InputError(name, s, "not an integer");
+    if (errno == ERANGE) throw InputError(name, s, "out of range");
     return v;
   }
 

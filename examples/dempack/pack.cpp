@@ -96,7 +96,7 @@ struct PackRequest {
 PackRequest parse_request(const Args& a) {
   PackRequest req;
   if (a.has("--resume")) {
-    for (const char* f : {"--preset", "--set", "--out", "--allow-large-dt"})
+    for (const char* f : {"--preset", "--set", "--out", "--allow-large-dt", "--force"})
       if (a.has(f)) throw InputError(f, a.shown(f), "cannot be combined with --resume (the checkpoint holds the scenario)");
     if (!a.positional().empty()) throw InputError("argument", a.positional().front(), "cannot be combined with --resume");
     req.resume = true;

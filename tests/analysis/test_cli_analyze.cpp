@@ -93,6 +93,13 @@ TEST_CASE("dempack analyze: malformed files exit 2 naming the line, bad flags na
   r = analyze({".", "--box", "0", "1", "0", "1", "0", "1"});
   CHECK(r.status == 2);
   CHECK(r.err.find("file = .: is a folder, not a packing file") != std::string::npos);
+  // --density is only for --gravity's m g; a file without forces gets a warning that --gravity does nothing.
+  r = analyze({"cli_bad.txt", "--box", "0", "1", "0", "1", "0", "1", "--density", "7870"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("--density = 7870: only used with --gravity") != std::string::npos);
+  r = analyze({"cli_bad.txt", "--box", "0", "1", "0", "1", "0", "1", "--gravity", "0", "0", "-9.81", "--out", "cli_g_out"});
+  CHECK(r.status == 0);
+  CHECK(r.err.find("holds no forces: --gravity changes nothing") != std::string::npos);
   // A pack run's folder holds its own analysis: not written over.
   std::filesystem::create_directories("cli_pack_run");
   write("cli_pack_run/scenario.toml", "name = \"x\"\n");

@@ -125,6 +125,7 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
       {"--threads 1 --threads 2", "--threads = 1, then 2: given twice with different values"},
       // A forgotten value: the next flag is not taken as it.
       {"--threads --force", "--threads = --force: this flag needs a value, and the next word is a flag"},
+      {"--threads 99999999999999999999", "--threads = 99999999999999999999: out of range"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.args);
