@@ -96,6 +96,20 @@ int run_collide(const std::vector<std::string>& argv) {
   require(m.min_separation > 0, "--min-separation", m.min_separation, "must be > 0");
   require(m.surface_energy > 0 && std::isfinite(m.surface_energy), "--surface-energy", m.surface_energy, "must be > 0");
   const AnyModel chosen = select_model(model, cohesion, "--model", "--cohesion");
+  // A material flag of a law the run does not use would be echoed in `inputs` as if it acted.
+  const bool sjkr = cohesion.find("sjkr") != std::string::npos, vdw = cohesion.find("vdw") != std::string::npos;
+  const struct {
+    const char* flag;
+    bool used;
+    const char* law;
+  } cohesion_flags[] = {{"--cohesion-energy-density", sjkr, "sjkr"},
+                        {"--hamaker", vdw, "vdw"},
+                        {"--min-separation", vdw, "vdw"},
+                        {"--surface-energy", cohesion == "jkr", "jkr"}};
+  for (const auto& c : cohesion_flags)
+    if (a.has(c.flag) && !c.used)
+      throw InputError(c.flag, a.text(c.flag, ""),
+                       "not used by --cohesion " + cohesion + " (only by a cohesion with " + c.law + ")");
   // The stability check of `dempack pack` for this sphere and material (a dt far above it gives
   // numbers, not physics: restitution 1e22 at dt = 1e-3).
   try {

@@ -263,6 +263,10 @@ TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in t
       {{"--cohesion", "jkr+vdw"}, "--cohesion", "jkr+vdw"},
       {{"--model", "hooke", "--cohesion", "jkr"}, "--cohesion", "jkr"},
       {{"--cohesion", "jkr", "--surface-energy", "0"}, "--surface-energy", "0"},
+      // A law's parameter where the run has not that law (it was echoed as if used).
+      {{"--cohesion-energy-density", "1e9"}, "--cohesion-energy-density", "1e9"},
+      {{"--cohesion", "jkr", "--hamaker", "1e-19"}, "--hamaker", "1e-19"},
+      {{"--cohesion", "sjkr", "--surface-energy", "0.5"}, "--surface-energy", "0.5"},
       {{"--bogus", "3"}, "--bogus", ""},
       {{"--radius"}, "--radius", ""},
       {{"--wall=yes"}, "--wall", "yes"},
