@@ -18,6 +18,10 @@ struct HertzCase {
 HertzCase hertz_case(const ImpactSetup& s) {
   const double m = sphere_mass(s.material.density, s.radius);
   const double y = young_eff_same(s.material.young_modulus, s.material.poisson_ratio);
+  if (s.radius_j > 0) {   // an unequal pair: R* = R_i R_j / (R_i + R_j), m* likewise
+    const double mj = sphere_mass(s.material.density, s.radius_j);
+    return HertzCase{s.radius * s.radius_j / (s.radius + s.radius_j), m * mj / (m + mj), y};
+  }
   return s.wall ? HertzCase{s.radius, m, y} : HertzCase{0.5 * s.radius, 0.5 * m, y};
 }
 
@@ -141,4 +145,28 @@ TEST_CASE("Chung & Ooi (2011) test 2: elastic impact of an aluminium sphere on a
   CHECK(relative_error(r.max_normal_force, hertz_peak_force(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
   CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
   CHECK(relative_error(r.contact_duration, t) < 2e-3);
+}
+
+TEST_CASE("Hertz impact of unequal spheres, 75 and 120 um: R* and m* of the pair (formulas.md 12: t_H = 8.49e-7 s at 0.1 m/s)") {
+  // The solver's pair R* = R_i R_j / (R_i + R_j) and m* = m_i m_j / (m_i + m_j), integrated: the
+  // values of an equal pair of either size (half of one sphere's) would move the duration by 16%
+  // (75 um) or 38% (120 um).
+  for (const double e : {1.0, 0.75}) {
+    CAPTURE(e);
+    ImpactSetup s = head_on(0.1, e, false);
+    s.radius_j = 120e-6;
+    const HertzCase c = hertz_case(s);
+    const double t = hertz_duration(c.r_eff, c.m_eff, c.y_eff, s.speed);
+    s.dt = t / 1000;
+    s.start_gap = 0.01 * s.speed * t;
+    const ImpactResult r = run_impact<HertzModel>(s);
+    REQUIRE(r.separated);
+    CHECK(relative_error(r.restitution, e) < 2e-3);
+    if (e == 1.0) {
+      CHECK(relative_error(t, 8.49e-7) < 1e-3);   // the theory helper against formulas.md's value
+      CHECK(relative_error(r.contact_duration, t) < 2e-3);
+      CHECK(relative_error(r.max_overlap, hertz_max_overlap(c.r_eff, c.m_eff, c.y_eff, s.speed)) < 2e-3);
+      CHECK(relative_error(r.energy_after, r.energy_before) < 1e-6);
+    }
+  }
 }

@@ -21,8 +21,13 @@ struct HookeCase {
 HookeCase hooke_case(const ImpactSetup& s) {
   const double m = sphere_mass(s.material.density, s.radius);
   const double y = young_eff_same(s.material.young_modulus, s.material.poisson_ratio);
-  const double r_eff = s.wall ? s.radius : 0.5 * s.radius;
-  const double m_eff = s.wall ? m : 0.5 * m;
+  double r_eff = s.wall ? s.radius : 0.5 * s.radius;
+  double m_eff = s.wall ? m : 0.5 * m;
+  if (s.radius_j > 0) {   // an unequal pair
+    const double mj = sphere_mass(s.material.density, s.radius_j);
+    r_eff = s.radius * s.radius_j / (s.radius + s.radius_j);
+    m_eff = m * mj / (m + mj);
+  }
   return {hooke_stiffness(r_eff, m_eff, y, s.material.characteristic_velocity), m_eff,
           damping_ratio_for(s.material.restitution)};
 }
@@ -94,4 +99,22 @@ TEST_CASE("formulas.md 3 and 12: Hooke numbers of a Table 1 iron pair, R = 75 um
   CHECK(relative_error(r.restitution, 0.75) < 5e-3);
   const ImpactResult w = run_impact<HookeModel>(head_on(0.1, 0.75, true));
   CHECK(relative_error(w.contact_duration, 5.69e-7) < 2e-3);
+}
+
+TEST_CASE("Hooke impact of unequal spheres, 75 and 120 um: k_n from the pair's R* and m* (the solver caches it per pair)") {
+  // k_n = (16/15)^(4/5) (Y* sqrt(R*))^(4/5) (m* V^2)^(1/5) and t = pi / (omega_0 sqrt(1 - beta^2)),
+  // omega_0 = sqrt(k_n / m*), with the unequal pair's R* and m*.
+  for (const double e : {1.0, 0.5}) {
+    CAPTURE(e);
+    ImpactSetup s = head_on(0.1, e, false);
+    s.radius_j = 120e-6;
+    const HookeCase c = hooke_case(s);
+    const double t = hooke_duration(c.stiffness, c.m_eff, c.zeta);
+    s.dt = t / 1000;
+    s.start_gap = 0.01 * s.speed * t;
+    const ImpactResult r = run_impact<HookeModel>(s);
+    REQUIRE(r.separated);
+    CHECK(relative_error(r.restitution, e) < 2e-3);
+    CHECK(relative_error(r.contact_duration, t) < 2e-3);
+  }
 }

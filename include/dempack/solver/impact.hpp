@@ -26,7 +26,8 @@ inline constexpr double max_impact_steps = 1e9;
 struct ImpactSetup {
   Material material = Material::table1_iron();
   ContactOptions options{};
-  double radius = 75e-6;      ///< m
+  double radius = 75e-6;      ///< m (sphere i, and j unless radius_j is set)
+  double radius_j = 0.0;      ///< m, sphere j's radius in a pair; 0 = radius
   double speed = 0.1;         ///< relative approach speed, m/s
   double angle = 0.0;         ///< angle of the relative velocity from the normal, rad
   bool wall = false;          ///< sphere on a fixed plane instead of two spheres
@@ -39,6 +40,8 @@ struct ImpactSetup {
   void validate() const {
     material.validate();
     require(radius > 0 && std::isfinite(radius), "radius", radius, "must be > 0");
+    require(radius_j >= 0 && std::isfinite(radius_j), "radius_j", radius_j, "must be >= 0 (0 = radius)");
+    require(!(wall && radius_j > 0), "radius_j", radius_j, "is for a pair, not a sphere on a wall");
     require(speed > 0 && std::isfinite(speed), "speed", speed, "must be > 0");
     require(angle >= 0 && angle < 0.5 * pi, "angle", angle * 180 / pi, "must be in [0, 90) degrees");
     require(dt > 0 && std::isfinite(dt), "dt", dt, "must be > 0");
@@ -75,10 +78,10 @@ inline double kinetic_energy(const ParticleSystem& p) {
 template <ContactLaw Model>
 ImpactResult run_impact(const ImpactSetup& s) {
   s.validate();
-  const double r = s.radius;
+  const double r = s.radius, rj = s.radius_j > 0 ? s.radius_j : s.radius;
   const Vec3 dir(std::cos(s.angle), 0.0, std::sin(s.angle));   // direction of v_i - v_j
   const auto pp = Model::make(s.material, s.material, s.options);
-  const double range = Model::range(pp, r, s.wall ? 0.0 : r);
+  const double range = Model::range(pp, r, s.wall ? 0.0 : rj);
   const double gap = std::max(s.start_gap > 0 ? s.start_gap : 1e-3 * r, 2.0 * range);
   const double t_touch = gap / (s.speed * dir.x());   // time to first touch along the path
 
@@ -94,7 +97,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   } else {
     const Vec3 vi = -0.5 * s.speed * dir;   // i is on the +x side, moving towards j
     ps.add(Vec3(r, 0, 0) - vi * t_touch, r, s.material, 0, vi);
-    ps.add(Vec3(-r, 0, 0) + vi * t_touch, r, s.material, 0, -vi);
+    ps.add(Vec3(-rj, 0, 0) + vi * t_touch, rj, s.material, 0, -vi);
     box.lo = Vec3(-far, -far, -far);
     box.hi = Vec3(far, far, far);
   }
@@ -105,7 +108,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   Simulation<Model> sim({s.material}, 0, std::move(ps), box, cfg);
 
   const auto overlap = [&](const ParticleSystem& p) {
-    return s.wall ? r - p.position[0].x() : 2 * r - (p.position[0] - p.position[1]).norm();
+    return s.wall ? r - p.position[0].x() : r + rj - (p.position[0] - p.position[1]).norm();
   };
   const auto rel_velocity = [&](const ParticleSystem& p) -> Vec3 {
     return s.wall ? Vec3(p.velocity[0]) : Vec3(p.velocity[0] - p.velocity[1]);
@@ -116,7 +119,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   // Slip velocity of the contact point, i relative to j (or the wall), along z.
   const auto slip_z = [&](const ParticleSystem& p) {
     const Vec3 n = normal_of(p);
-    Vec3 w = s.wall ? Vec3(r * p.omega[0]) : Vec3(r * (p.omega[0] + p.omega[1]));
+    Vec3 w = s.wall ? Vec3(r * p.omega[0]) : Vec3(r * p.omega[0] + rj * p.omega[1]);
     const Vec3 vr = rel_velocity(p);
     return (vr - vr.dot(n) * n - w.cross(n)).z();
   };
@@ -129,8 +132,12 @@ ImpactResult run_impact(const ImpactSetup& s) {
   // Upper bound on the run: the time to touch, many times a Hooke or Hertz contact, then the time
   // to leave the cohesion range at a tenth of the impact speed.
   const double mass = s.material.density * 4.0 / 3.0 * pi * r * r * r;
+  const double mass_j = s.material.density * 4.0 / 3.0 * pi * rj * rj * rj;
+  const double m_eff = s.wall ? mass : mass * mass_j / (mass + mass_j), r_eff = s.wall ? r : r * rj / (r + rj);
   const double y_eff = PairProperties::make(s.material, s.material).young_eff;
-  const double t_hertz = 2.8682 * std::pow(mass * mass / (r * y_eff * y_eff * s.speed), 0.2);
+  // The contact's own m* and R*, or sphere i's mass and radius where that is longer (it is for
+  // equal spheres, whose bound this has always been).
+  const double t_hertz = 2.8682 * std::pow(std::max(m_eff * m_eff / r_eff, mass * mass / r) / (y_eff * y_eff * s.speed), 0.2);
   const double t_max = s.max_time > 0 ? s.max_time : 2 * t_touch + 50 * t_hertz + 20 * (gap + range) / s.speed;
   // Refused before stepping: a run that ends before the spheres meet would read as a capture
   // (restitution 0, not separated), and one of more than 1e9 steps as a hang.
