@@ -23,6 +23,7 @@ void collide_help() {
                "  --model NAME                 normal law (default hertz): " << join_names(normal_model_names, "|") << "\n"
                "  --cohesion NAME              cohesion law (default none): " << join_names(cohesion_names, "|") << "\n"
                "  --radius R                   sphere radius, m\n"
+               "  --radius-j R                 the second sphere's radius, m (default: --radius; not with --wall)\n"
                "  --speed V                    relative approach speed, m/s (each sphere moves at V/2;\n"
                "                               against the wall the sphere moves at V)\n"
                "  --angle DEG                  angle of the relative velocity from the normal, degrees\n"
@@ -43,7 +44,7 @@ void collide_help() {
 
 int run_collide(const std::vector<std::string>& argv) {
   const Args a(argv,
-               {"--model", "--cohesion", "--radius", "--speed", "--angle", "--dt", "--max-time", "--restitution", "--friction",
+               {"--model", "--cohesion", "--radius", "--radius-j", "--speed", "--angle", "--dt", "--max-time", "--restitution", "--friction",
                 "--rolling-friction", "--young", "--poisson", "--density", "--cohesion-energy-density",
                 "--hamaker", "--min-separation", "--surface-energy"},
                {"--wall", "--limit-force", "--allow-large-dt", "--help"});
@@ -66,6 +67,7 @@ int run_collide(const std::vector<std::string>& argv) {
   m.min_separation = a.number("--min-separation", m.min_separation);
   m.surface_energy = a.number("--surface-energy", m.surface_energy);
   s.radius = a.number("--radius", s.radius);
+  s.radius_j = a.number("--radius-j", s.radius);
   s.speed = a.number("--speed", s.speed);
   const double angle_deg = a.number("--angle", 0.0);
   s.angle = angle_deg * pi / 180.0;
@@ -81,6 +83,9 @@ int run_collide(const std::vector<std::string>& argv) {
     if (!ok) throw InputError(flag, a.has(flag) ? a.text(flag, "") : format_value(value), why);
   };
   require(s.radius > 0, "--radius", s.radius, "must be > 0");
+  require(s.radius_j > 0, "--radius-j", s.radius_j, "must be > 0");
+  require(!(s.wall && a.has("--radius-j")), "--radius-j", s.radius_j, "is for two spheres, not with --wall");
+  if (s.wall) s.radius_j = 0;
   require(s.speed > 0, "--speed", s.speed, "must be > 0");
   require(angle_deg >= 0 && angle_deg < 90, "--angle", angle_deg, "must be in [0, 90) degrees");
   require(s.dt > 0, "--dt", s.dt, "must be > 0");
@@ -113,7 +118,7 @@ int run_collide(const std::vector<std::string>& argv) {
   // The stability check of `dempack pack` for this sphere and material (a dt far above it gives
   // numbers, not physics: restitution 1e22 at dt = 1e-3).
   try {
-    check_time_step(time_step_report(s.dt, s.radius, m, 0.0, 0.0, normal_model_kind(model)), a.has("--allow-large-dt"));
+    check_time_step(time_step_report(s.dt, s.wall ? s.radius : std::min(s.radius, s.radius_j), m, 0.0, 0.0, normal_model_kind(model)), a.has("--allow-large-dt"));
   } catch (const InputError& e) {
     throw InputError("--dt", a.text("--dt", format_value(s.dt)), e.why());
   }
@@ -126,7 +131,7 @@ int run_collide(const std::vector<std::string>& argv) {
           [&](auto tag) {
             using M = typename decltype(tag)::type;
             model_name = M::name();
-            pull_off = M::pull_off_force(M::make(m, m, s.options), s.radius, s.wall ? 0.0 : s.radius);
+            pull_off = M::pull_off_force(M::make(m, m, s.options), s.radius, s.wall ? 0.0 : s.radius_j);
             return run_impact<M>(s);
           },
           chosen);
@@ -158,6 +163,7 @@ int run_collide(const std::vector<std::string>& argv) {
   in.set("contact_model", model_name);
   in.set("wall", s.wall);
   in.set("radius", s.radius);
+  if (!s.wall) in.set("radius_j", s.radius_j);
   in.set("speed", s.speed);
   in.set("angle_degrees", angle_deg);
   in.set("dt", s.dt);

@@ -228,6 +228,16 @@ TEST_CASE("collide --cohesion vdw --restitution 1: the attraction is conservativ
   }
 }
 
+TEST_CASE("collide --radius-j 120e-6: the elastic 75/120 um Hertz pair lasts t_H = 8.49e-7 s at 0.1 m/s (formulas.md 12)") {
+  const Run r = collide({"--radius-j", "120e-6", "--restitution", "1"});
+  REQUIRE(r.status == 0);
+  CHECK(rel(number(outputs_of(r.out), "contact_duration"), 8.49e-7) < 2e-3);
+  CHECK(number(inputs_of(r.out), "radius_j") == 120e-6);
+  const Run wall = collide({"--radius-j", "120e-6", "--wall"});
+  CHECK(wall.status == 2);
+  CHECK(wall.err.find("--radius-j") != std::string::npos);
+}
+
 TEST_CASE("collide --wall: the damped Hertz sphere-wall contact lasts 8.68e-7 s and returns e = 0.75 (formulas.md 12)") {
   const Run r = collide({"--wall"});
   REQUIRE(r.status == 0);
