@@ -1,6 +1,7 @@
 // The solver's force bookkeeping checked against statics: in a column of spheres at rest on the
 // floor, each contact carries the weight of the spheres above it (Newton's third law through the
 // gather, with the right sign on each side of every pair); the diagnostics count what touches.
+// Two spheres held by van der Waals alone rest at the overlap where Hertz balances its plateau.
 // Also: bad set-up input is refused before any work.
 #include <doctest/doctest.h>
 
@@ -136,4 +137,40 @@ TEST_CASE("bad set-up input is refused with an InputError naming the field") {
   outside.position[1].z() = 1.2e-3;
   CHECK(message(good, outside, 0, box) ==
         "particle id 1 position z = 0.0012: centre outside the box [0, 0.001] m");
+}
+
+TEST_CASE("two spheres held by van der Waals alone come to rest where the Hertz force balances its plateau") {
+  // In contact the vdW pull is its plateau F = A_H R* / (6 h_min^2) (to O(h_min / R)), so the pair
+  // settles at the overlap where 4/3 Y* sqrt(R*) delta^(3/2) = F, delta = (3 F / (4 Y* sqrt(R*)))^(2/3):
+  // 2.8e-9 m for two Table 1 iron spheres of 75 um. No gravity; damping (e = 0.3) removes the
+  // oscillation; the spheres start at rest 1 nm apart, inside the attraction's range.
+  Material m;   // Table 1 iron
+  m.restitution = 0.3;
+  const double r = 75e-6;
+  const Box box{Vec3(-1e-3, -1e-3, -1e-3), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem p;
+  p.add(Vec3(-r - 0.5e-9, 0, 0), r, m);
+  p.add(Vec3(r + 0.5e-9, 0, 0), r, m);
+  SimulationConfig config;
+  config.dt = 1e-9;
+  config.gravity = Vec3::Zero();
+  Simulation<HertzVdwModel> sim({m}, 0, p, box, config);
+  sim.run(60000);   // 60 us: some 30 periods of the contact's oscillation (2 us)
+  const auto& q = sim.particles();
+  const double overlap = 2 * r - (q.position[0] - q.position[1]).norm();
+  const double r_eff = r / 2, y_eff = m.young_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio));
+  const double pull = m.hamaker_constant * r_eff / (6 * m.min_separation * m.min_separation);
+  const double expected = std::pow(3 * pull / (4 * y_eff * std::sqrt(r_eff)), 2.0 / 3.0);
+  CAPTURE(overlap);
+  CAPTURE(expected);
+  CHECK(overlap == doctest::Approx(expected).epsilon(1e-4));
+  CHECK(std::abs(q.velocity[0].x()) < 1e-9);   // at rest (m/s)
+  // The contact's net normal force: elastic and vdW cancel.
+  int contacts = 0;
+  sim.for_each_contact([&](std::size_t, long j, const PairForce& f) {
+    if (j < 0) return;
+    ++contacts;
+    CHECK(std::abs(f.normal_force) < 1e-6 * pull);
+  });
+  CHECK(contacts == 1);
 }
