@@ -13,7 +13,7 @@ using namespace dempack::test;
 namespace {
 
 struct HookeCase {
-  double stiffness, m_eff, zeta;
+  double stiffness, m_eff, zeta, r_eff;
 };
 
 /// Theory for the set-up: k_n from LIGGGHTS' first form (formulas.md 3) with the pair's or the
@@ -29,7 +29,7 @@ HookeCase hooke_case(const ImpactSetup& s) {
     m_eff = m * mj / (m + mj);
   }
   return {hooke_stiffness(r_eff, m_eff, y, s.material.characteristic_velocity), m_eff,
-          damping_ratio_for(s.material.restitution)};
+          damping_ratio_for(s.material.restitution), r_eff};
 }
 
 ImpactSetup head_on(double speed, double restitution, bool wall) {
@@ -93,7 +93,13 @@ TEST_CASE("formulas.md 3 and 12: Hooke numbers of a Table 1 iron pair, R = 75 um
   // LIGGGHTS 3.8 runs: k_n = 2.825e5 N/m, contact 4.95e-7 s (pair), 5.69e-7 s (wall), e = 0.7498.
   const ImpactSetup pair_setup = head_on(0.1, 0.75, false);
   const HookeCase pair = hooke_case(pair_setup);
-  CHECK(relative_error(pair.stiffness, 2.825e5) < 2e-4);
+  CHECK(relative_error(pair.stiffness, 2.825e5) < 2e-4);   // the theory helper against LIGGGHTS' number
+  // The library's k_n (the per-pair constant the solver caches) against the same numbers: the pair,
+  // and the wall contact (R* = R, m* = m): 2^(3/5) of the pair's k_n, 4.28e5 N/m.
+  const auto params = HookeModel::make(pair_setup.material, pair_setup.material);
+  CHECK(relative_error(HookeModel::pair_constant(params, pair.r_eff, pair.m_eff), 2.825e5) < 2e-4);
+  const HookeCase wall = hooke_case(head_on(0.1, 0.75, true));
+  CHECK(relative_error(HookeModel::pair_constant(params, wall.r_eff, wall.m_eff), 2.825e5 * std::pow(2.0, 0.6)) < 2e-4);
   const ImpactResult r = run_impact<HookeModel>(pair_setup);
   CHECK(relative_error(r.contact_duration, 4.95e-7) < 1e-3);
   CHECK(relative_error(r.restitution, 0.75) < 5e-3);
