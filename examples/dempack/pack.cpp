@@ -70,7 +70,8 @@ void pack_help() {
       "usage: dempack pack [SCENARIO.toml] [flags]\n"
       "  (no scenario)          the embedded default: 1000 particles, the paper's bed depth and porosity\n"
       "  --preset default|paper base scenario (default without a file; a file is read over 'paper')\n"
-      "  --set section.key=V    override any scenario value (repeatable), e.g. --set particles.count=500\n"
+      "  --set section.key=V    override any scenario value (repeatable, in order: a later one of the same\n"
+      "                         key wins), e.g. --set particles.count=500\n"
       "  --out DIR              output folder (default runs/<scenario name>)\n"
       "  --print-config         print the full effective scenario as TOML and exit\n"
       "  --resume DIR           continue the run in DIR from its last checkpoint\n"
@@ -113,6 +114,14 @@ PackRequest parse_request(const Args& a) {
     else throw InputError("--preset", preset, "unknown preset; valid: default, paper");
     req.scenario = a.positional().empty() ? base : Scenario::parse_toml_file(a.positional().front(), base);
     for (const std::string& s : a.all("--set")) req.scenario.apply_override(s);
+    // A flag and an override that choose the same thing: one of them would be silently dropped.
+    for (const std::string& s : a.all("--set")) {
+      const std::string key(Scenario::override_key(s));
+      if (key == "output.out_dir" && a.has("--out"))
+        throw InputError("--out", a.text("--out", ""), "and --set " + s + " both choose the folder; give one");
+      if (key == "run.threads" && a.has("--threads"))
+        throw InputError("--threads", a.text("--threads", ""), "and --set " + s + " both choose the threads; give one");
+    }
     if (a.has("--out")) req.scenario.output.out_dir = a.folder("--out", "");
     if (a.has("--allow-large-dt")) req.scenario.run.allow_large_dt = true;
     req.out_dir = req.scenario.effective_out_dir();

@@ -126,6 +126,8 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
       // A forgotten value: the next flag is not taken as it.
       {"--threads --force", "--threads = --force: this flag needs a value, and the next word is a flag"},
       {"--threads 99999999999999999999", "--threads = 99999999999999999999: out of range"},
+      {"--threads 2 --set run.threads=3", "--threads = 2: and --set run.threads=3 both choose the threads"},
+      {"--set output.out_dir=/tmp/elsewhere", "--out = "},   // with the --out every case gets
   };
   for (const auto& c : cases) {
     CAPTURE(c.args);
