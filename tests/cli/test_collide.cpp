@@ -104,33 +104,26 @@ TEST_CASE("collide --wall --restitution 1: Hertz peak overlap (15 m v^2 / (16 Y*
   CHECK(text(inputs_of(r.out), "wall") == "true");
 }
 
-TEST_CASE("collide --angle 60 --wall, gross sliding: spin (5/2) mu (1+e) v_n / R and slip ratio 1 - 7/2 mu (1+e) v_n / v_t") {
+TEST_CASE("collide --angle 60, gross sliding: spin (5/2) mu (1+e) v_n / R at a wall, (5/4) for each of two spheres; slip ratio 1 - 7/2 mu (1+e) v_n / v_t") {
   // Coulomb sliding throughout the contact (v_t > 7/2 mu (1+e) v_n): the tangential impulse is
-  // mu times the normal impulse m (1+e) v_n. Elastic (e = 1) so the normal force never pulls.
+  // mu times the normal impulse m* (1+e) v_n, m* = m at a wall, m/2 between two equal spheres, so
+  // each sphere of a pair spins at half the wall's rate while the relative slip (the spheres'
+  // spins and their relative velocity) changes as at the wall. Elastic (e = 1) so the normal force
+  // never pulls. The pair case checks the arms and the j-side torque's sign in a dynamic run.
   const double v = 0.1, mu = 0.1, angle = 60 * pi / 180, radius = 75e-6;
-  const Run r = collide({"--wall", "--angle", "60", "--friction", "0.1", "--restitution", "1", "--speed", "0.1",
-                         "--rolling-friction", "0"});
-  REQUIRE(r.status == 0);
-  const std::string out = outputs_of(r.out);
-  const double vn = v * std::cos(angle), vt = v * std::sin(angle);
-  CHECK(rel(std::abs(number(out, "rebound_omega")), 2.5 * mu * 2 * vn / radius) < 3e-3);
-  CHECK(rel(std::abs(number(out, "tangential_restitution")), 1 - 3.5 * mu * 2 * vn / vt) < 3e-3);
-  CHECK(rel(number(out, "restitution"), 1.0) < 1e-3);
-}
-
-TEST_CASE("collide --angle 60, two spheres in gross sliding: each spins (5/4) mu (1+e) v_n / R, slip ratio 1 - 7/2 mu (1+e) v_n / v_t") {
-  // Between two equal spheres the normal impulse is m* (1+e) v_n with m* = m/2: each sphere gets
-  // half the wall's spin, the relative slip (both spheres' spins and the relative velocity) the
-  // wall's change. The pair's rolling and tangential geometry (w_i - w_j, torques of one sign).
-  const double v = 0.1, mu = 0.1, angle = 60 * pi / 180, radius = 75e-6;
-  const Run r = collide({"--angle", "60", "--friction", "0.1", "--restitution", "1", "--speed", "0.1",
-                         "--rolling-friction", "0"});
-  REQUIRE(r.status == 0);
-  const std::string out = outputs_of(r.out);
-  const double vn = v * std::cos(angle), vt = v * std::sin(angle);
-  CHECK(rel(std::abs(number(out, "rebound_omega")), 1.25 * mu * 2 * vn / radius) < 3e-3);
-  CHECK(rel(std::abs(number(out, "tangential_restitution")), 1 - 3.5 * mu * 2 * vn / vt) < 3e-3);
-  CHECK(rel(number(out, "restitution"), 1.0) < 1e-3);
+  for (const bool wall : {true, false}) {
+    CAPTURE(wall);
+    std::vector<std::string> args = {"--angle", "60", "--friction", "0.1", "--restitution", "1", "--speed", "0.1",
+                                     "--rolling-friction", "0"};
+    if (wall) args.push_back("--wall");
+    const Run r = collide(args);
+    REQUIRE(r.status == 0);
+    const std::string out = outputs_of(r.out);
+    const double vn = v * std::cos(angle), vt = v * std::sin(angle), spin = wall ? 2.5 : 1.25;
+    CHECK(rel(std::abs(number(out, "rebound_omega")), spin * mu * 2 * vn / radius) < 3e-3);
+    CHECK(rel(std::abs(number(out, "tangential_restitution")), 1 - 3.5 * mu * 2 * vn / vt) < 3e-3);
+    CHECK(rel(number(out, "restitution"), 1.0) < 1e-3);
+  }
 }
 
 TEST_CASE("collide --limit-force: the damped Hertz impact without tension returns e_out 0.7626 for 0.75, 0.5503 for 0.5") {
