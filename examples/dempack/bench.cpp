@@ -357,6 +357,13 @@ int run_bench(const std::vector<std::string>& argv) {
     if (state == "dense" || state == "dilute") throw InputError("--box", a.shown("--box"), "only used with --state FILE");
   }
   const AnyModel chosen = select_model(model, cohesion, "--model", "--cohesion");
+  if (model_options_set) {
+    // The --set model.* options checked as pack checks them, under the keys the user typed.
+    Scenario laws = scenario;
+    laws.model.normal = model;
+    laws.model.cohesion = cohesion;
+    laws.validate();
+  }
 
   const Material iron = scenario.material;   // Table 1 iron unless --set material.* changed it
   iron.validate("--set material");

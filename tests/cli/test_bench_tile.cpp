@@ -93,6 +93,9 @@ TEST_CASE("bench refuses a bed no run should start from, and a dt above the stab
       {{"--state", "wall_bed.txt"}, "overlaps the lower x wall by 0.5 of its radius"},
       {{"--state", "fine_bed.txt", "--dt", "1e-3"}, "--dt = 1e-3"},
       {{"--state", "fine_bed.txt", "--seed", "7"}, "--seed = 7: only used with --state dilute"},
+      {{"--state", "fine_bed.txt", "--set", "model.vdw_cutoff_factor=-5"}, "model.vdw_cutoff_factor = -5"},
+      {{"--state", "fine_bed.txt", "--cohesion", "jkr", "--set", "model.keep_history_until_rebuild=true"},
+       "model.keep_history_until_rebuild = true"},
       {{"--state", "fine_bed.txt", "--dump", "no_such_folder/d.txt"}, "--dump = no_such_folder/d.txt: cannot be written"},
 
   };
