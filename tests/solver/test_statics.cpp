@@ -1,7 +1,8 @@
 // The solver's force bookkeeping checked against statics: in a column of spheres at rest on the
 // floor, each contact carries the weight of the spheres above it (Newton's third law through the
 // gather, with the right sign on each side of every pair); the diagnostics count what touches.
-// Two spheres held by van der Waals alone rest at the overlap where Hertz balances its plateau.
+// Two spheres held by van der Waals alone rest at the overlap where Hertz balances its plateau, and
+// set rolling on each other they slow at the rate of the CDT torque.
 // Also: bad set-up input is refused before any work.
 #include <doctest/doctest.h>
 
@@ -173,4 +174,45 @@ TEST_CASE("two spheres held by van der Waals alone come to rest where the Hertz 
     CHECK(std::abs(f.normal_force) < 1e-6 * pull);
   });
   CHECK(contacts == 1);
+}
+
+TEST_CASE("rolling friction between two spheres: counter-rotating, they slow at d(w_i - w_j)/dt = -2 mu_r F R* / I") {
+  // Two spheres held together by van der Waals (as above), set rolling on each other without
+  // slip: w_i = -w_j about an axis across the line of centres. The CDT torque mu_r F R* (F the
+  // elastic normal force, here the vdW pull it balances) acts against w_i - w_j on i and with it on
+  // j, so the relative spin falls linearly, at 2 mu_r F R* / I (formulas.md 6, the paper's Eq. 12
+  // with omega_ij = omega_i - omega_j). A sign error in w_i - w_j would make it grow.
+  Material m;   // Table 1 iron, mu_r = 2e-4
+  m.restitution = 0.3;
+  const double r = 75e-6;
+  const Box box{Vec3(-1e-3, -1e-3, -1e-3), Vec3(1e-3, 1e-3, 1e-3)};
+  SimulationConfig config;
+  config.dt = 1e-9;
+  config.gravity = Vec3::Zero();
+  ParticleSystem start;
+  start.add(Vec3(-r - 0.5e-9, 0, 0), r, m);
+  start.add(Vec3(r + 0.5e-9, 0, 0), r, m);
+  Simulation<HertzVdwModel> settle({m}, 0, start, box, config);
+  settle.run(60000);   // at rest in contact (the test above)
+  const auto& q = settle.particles();
+  const double overlap = 2 * r - (q.position[0] - q.position[1]).norm();
+  const double w0 = 10;   // rad/s, about y
+  ParticleSystem rolling;
+  rolling.add(q.position[0], r, m, 0, Vec3::Zero(), Vec3(0, w0, 0));
+  rolling.add(q.position[1], r, m, 0, Vec3::Zero(), Vec3(0, -w0, 0));
+  Simulation<HertzVdwModel> sim({m}, 0, rolling, box, config);
+  const int steps = 100000;   // 1e-4 s
+  sim.run(steps);
+  const auto& p = sim.particles();
+  const double r_eff = r / 2, y_eff = m.young_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio));
+  const double force = 4.0 / 3.0 * y_eff * std::sqrt(r_eff) * std::pow(overlap, 1.5);   // k_n delta
+  const double inertia = 0.4 * p.mass[0] * r * r;
+  const double expected = 2 * w0 - 2 * m.rolling_friction * force * r_eff / inertia * steps * config.dt;
+  const double w_rel = p.omega[0].y() - p.omega[1].y();
+  CAPTURE(w_rel);
+  CAPTURE(expected);
+  REQUIRE(expected > 0.5 * w0);   // still rolling at the end: the torque has not switched off
+  CHECK(w_rel == doctest::Approx(expected).epsilon(2e-3));
+  CHECK(p.omega[0].y() == doctest::Approx(-p.omega[1].y()).epsilon(1e-9));   // no slip: they stay opposite
+  CHECK(std::abs(p.omega[0].x()) + std::abs(p.omega[0].z()) < 1e-9 * w0);
 }
