@@ -140,23 +140,35 @@ TEST_CASE("bad set-up input is refused with an InputError naming the field") {
         "particle id 1 position z = 0.0012: centre outside the box [0, 0.001] m");
 }
 
-TEST_CASE("two spheres held by van der Waals alone come to rest where the Hertz force balances its plateau") {
-  // In contact the vdW pull is its plateau F = A_H R* / (6 h_min^2) (to O(h_min / R)), so the pair
-  // settles at the overlap where 4/3 Y* sqrt(R*) delta^(3/2) = F, delta = (3 F / (4 Y* sqrt(R*)))^(2/3):
-  // 2.8e-9 m for two Table 1 iron spheres of 75 um. No gravity; damping (e = 0.3) removes the
-  // oscillation; the spheres start at rest 1 nm apart, inside the attraction's range.
-  Material m;   // Table 1 iron
+namespace {
+
+/// Two Table 1 iron spheres of 75 um (e = 0.3) started at rest 1 nm apart, inside the vdW range,
+/// with no gravity, run 60 us: some 30 periods of the contact's oscillation (2 us), which the
+/// damping removes.
+Simulation<HertzVdwModel> vdw_pair_at_rest(Material& m) {
   m.restitution = 0.3;
   const double r = 75e-6;
-  const Box box{Vec3(-1e-3, -1e-3, -1e-3), Vec3(1e-3, 1e-3, 1e-3)};
   ParticleSystem p;
   p.add(Vec3(-r - 0.5e-9, 0, 0), r, m);
   p.add(Vec3(r + 0.5e-9, 0, 0), r, m);
   SimulationConfig config;
   config.dt = 1e-9;
   config.gravity = Vec3::Zero();
-  Simulation<HertzVdwModel> sim({m}, 0, p, box, config);
-  sim.run(60000);   // 60 us: some 30 periods of the contact's oscillation (2 us)
+  Simulation<HertzVdwModel> sim({m}, 0, p, Box{Vec3(-1e-3, -1e-3, -1e-3), Vec3(1e-3, 1e-3, 1e-3)}, config);
+  sim.run(60000);
+  return sim;
+}
+
+}  // namespace
+
+TEST_CASE("two spheres held by van der Waals alone come to rest where the Hertz force balances its plateau") {
+  // In contact the vdW pull is its plateau F = A_H R* / (6 h_min^2) (to O(h_min / R)), so the pair
+  // settles at the overlap where 4/3 Y* sqrt(R*) delta^(3/2) = F, delta = (3 F / (4 Y* sqrt(R*)))^(2/3):
+  // 2.8e-9 m for two Table 1 iron spheres of 75 um. No gravity; damping (e = 0.3) removes the
+  // oscillation; the spheres start at rest 1 nm apart, inside the attraction's range.
+  Material m;   // Table 1 iron
+  const Simulation<HertzVdwModel> sim = vdw_pair_at_rest(m);
+  const double r = 75e-6;
   const auto& q = sim.particles();
   const double overlap = 2 * r - (q.position[0] - q.position[1]).norm();
   const double r_eff = r / 2, y_eff = m.young_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio));
@@ -183,17 +195,10 @@ TEST_CASE("rolling friction between two spheres: counter-rotating, they slow at 
   // j, so the relative spin falls linearly, at 2 mu_r F R* / I (formulas.md 6, the paper's Eq. 12
   // with omega_ij = omega_i - omega_j). A sign error in w_i - w_j would make it grow.
   Material m;   // Table 1 iron, mu_r = 2e-4
-  m.restitution = 0.3;
+  const Simulation<HertzVdwModel> settle = vdw_pair_at_rest(m);   // at rest in contact (the test above)
   const double r = 75e-6;
-  const Box box{Vec3(-1e-3, -1e-3, -1e-3), Vec3(1e-3, 1e-3, 1e-3)};
-  SimulationConfig config;
-  config.dt = 1e-9;
-  config.gravity = Vec3::Zero();
-  ParticleSystem start;
-  start.add(Vec3(-r - 0.5e-9, 0, 0), r, m);
-  start.add(Vec3(r + 0.5e-9, 0, 0), r, m);
-  Simulation<HertzVdwModel> settle({m}, 0, start, box, config);
-  settle.run(60000);   // at rest in contact (the test above)
+  const Box box = settle.box();
+  SimulationConfig config = settle.config();
   const auto& q = settle.particles();
   const double overlap = 2 * r - (q.position[0] - q.position[1]).norm();
   const double w0 = 10;   // rad/s, about y
