@@ -104,7 +104,7 @@ TEST_CASE("collide --wall --restitution 1: Hertz peak overlap (15 m v^2 / (16 Y*
   CHECK(text(inputs_of(r.out), "wall") == "true");
 }
 
-TEST_CASE("collide --angle 60, gross sliding: spin (5/2) mu (1+e) v_n / R at a wall, (5/4) for each of two spheres; slip ratio 1 - 7/2 mu (1+e) v_n / v_t") {
+TEST_CASE("collide --angle 60, gross sliding: spin (5/2) mu (1+e) v_n / R at a wall, (5/4) for each of two spheres, slip ratio 1 - 7/2 mu (1+e) v_n / v_t") {
   // Coulomb sliding throughout the contact (v_t > 7/2 mu (1+e) v_n): the tangential impulse is
   // mu times the normal impulse m* (1+e) v_n, m* = m at a wall, m/2 between two equal spheres, so
   // each sphere of a pair spins at half the wall's rate while the relative slip (the spheres'
