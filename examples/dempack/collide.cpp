@@ -111,6 +111,8 @@ int run_collide(const std::vector<std::string>& argv) {
                         {"--hamaker", vdw, "vdw"},
                         {"--min-separation", vdw, "vdw"},
                         {"--surface-energy", cohesion == "jkr", "jkr"}};
+  if (cohesion == "jkr" && s.options.limit_force)
+    throw InputError("--limit-force", "(given)", "has no effect with --cohesion jkr (its normal force, tension included, is JKR's own)");
   for (const auto& c : cohesion_flags)
     if (a.has(c.flag) && !c.used)
       throw InputError(c.flag, a.text(c.flag, ""),

@@ -270,6 +270,7 @@ TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in t
       {{"--cohesion-energy-density", "1e9"}, "--cohesion-energy-density", "1e9"},
       {{"--cohesion", "jkr", "--hamaker", "1e-19"}, "--hamaker", "1e-19"},
       {{"--cohesion", "sjkr", "--surface-energy", "0.5"}, "--surface-energy", "0.5"},
+      {{"--cohesion", "jkr", "--limit-force"}, "--limit-force", "has no effect with --cohesion jkr"},
       {{"--bogus", "3"}, "--bogus", ""},
       {{"--radius"}, "--radius", ""},
       {{"--wall=yes"}, "--wall", "yes"},

@@ -250,6 +250,9 @@ TEST_CASE("validate names the field of every bad value the issue lists") {
   CHECK(validation_of("[model]\ncohesion = \"jkr\"\nkeep_history_until_rebuild = true\n").field ==
         "model.keep_history_until_rebuild");
   CHECK(validation_of("[model]\ncohesion = \"sjkr\"\nkeep_history_until_rebuild = true\n").field == "(accepted)");
+  // LIGGGHTS' limitForce clamp has nothing to act on under full JKR, whose normal force is its own.
+  CHECK(validation_of("[model]\ncohesion = \"jkr\"\nlimit_force = true\n").field == "model.limit_force");
+  CHECK(validation_of("[model]\ncohesion = \"sjkr\"\nlimit_force = true\n").field == "(accepted)");
   CHECK(validation_of("[material]\nsurface_energy = 0.0\n").field == "material.surface_energy");
   Refusal r = validation_of("[particles]\ndistribution = \"lognormal\"\n");
   CHECK(r.field == "particles.distribution");

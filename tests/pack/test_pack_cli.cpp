@@ -112,6 +112,7 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
        "against a wall"},
       {"--set box.x=1e-4", "box.x"},
       {"--set particles.colour=3", "particles.colour"},
+      {"--set model.cohesion=jkr --set model.limit_force=true", "model.limit_force = true: has no effect with model.cohesion = jkr"},
       // Above a TOML integer: its scenario.toml and checkpoint could not be read back.
       {"--set output.snapshot_every_steps=10000000000000000000", "output.snapshot_every_steps"},
       {"--bogus", "--bogus"},

@@ -230,6 +230,10 @@ struct Scenario {
       throw InputError("model.keep_history_until_rebuild", "true",
                        "cannot be combined with model.cohesion = jkr: the LIGGGHTS 3.8 rule would break JKR bonds in "
                        "tension at every neighbour rebuild");
+    // Full JKR's normal force is its own law, tension included: LIGGGHTS' clamp has nothing to act on.
+    if (model.cohesion == "jkr" && model.limit_force)
+      throw InputError("model.limit_force", "true",
+                       "has no effect with model.cohesion = jkr (its normal force, tension included, is JKR's own)");
     require(model.vdw_cutoff_factor > 1 && std::isfinite(model.vdw_cutoff_factor), "model.vdw_cutoff_factor",
             model.vdw_cutoff_factor, "must be > 1 (h_max = factor h_min)");
   }
