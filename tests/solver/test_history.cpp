@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <cstdint>
 #include <vector>
 
@@ -202,6 +203,25 @@ TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold bey
   config.options.keep_history_until_rebuild = true;
   CHECK_THROWS_AS(Simulation<HertzJkrModel>({m}, 0, start, box, config), InputError);
   CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
+}
+
+TEST_CASE("limitForce is refused with JKR, whose normal force has no damping part to clamp") {
+  const Material m = Material::table1_iron();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem start;
+  start.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), 75e-6, m);
+  SimulationConfig config;
+  config.dt = 1e-9;
+  config.options.limit_force = true;
+  std::string field;
+  try {
+    Simulation<HertzJkrModel>({m}, 0, start, box, config);
+  } catch (const InputError& e) {
+    field = e.field();
+  }
+  CHECK(field == "options.limit_force");
+  CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
+  CHECK_NOTHROW(Simulation<HookeModel>({m}, 0, start, box, config));
 }
 
 namespace {

@@ -1,7 +1,7 @@
 // The solver's force bookkeeping checked against statics: in a column of spheres at rest on the
 // floor, each contact carries the weight of the spheres above it (Newton's third law through the
 // gather, with the right sign on each side of every pair); the diagnostics count what touches.
-// Two spheres held by van der Waals alone rest at the overlap where Hertz balances its plateau, and
+// Two spheres held by van der Waals (or simplified JKR) alone rest at the overlap where Hertz balances its plateau, and
 // set rolling on each other they slow at the rate of the CDT torque.
 // Also: bad set-up input is refused before any work.
 #include <doctest/doctest.h>
@@ -184,6 +184,51 @@ TEST_CASE("two spheres held by van der Waals alone come to rest where the Hertz 
     if (j < 0) return;
     ++contacts;
     CHECK(std::abs(f.normal_force) < 1e-6 * pull);
+  });
+  CHECK(contacts == 1);
+}
+
+TEST_CASE("two spheres held by simplified JKR alone come to rest where Hertz balances k A") {
+  // sJKR pulls with k A while the spheres overlap, A the area of the undeformed spheres'
+  // intersection circle (formulas.md 5), pi delta (4R - delta) / 4 for two equal spheres. At rest
+  // 4/3 Y* sqrt(R*) delta^(3/2) = k A(delta). The Table 1 k (0.28 J/m^3) would hold them at 1e-30 m,
+  // so k = 1e8 J/m^3 here: delta near 0.7 nm. They start at rest, 1.3x that overlap (the far turning
+  // point stays in contact: sJKR has no force beyond it), and damping (e = 0.3) removes the swing.
+  Material m;   // Table 1 iron
+  m.restitution = 0.3;
+  m.cohesion_energy_density = 1e8;
+  const double r = 75e-6;
+  const double r_eff = r / 2, y_eff = m.young_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio));
+  const double k = m.cohesion_energy_density;
+  // delta = (3 k A / (4 Y* sqrt(R*) delta))^2, a contraction here (A / delta changes by delta / 4R).
+  double expected = 0;
+  double next = std::pow(3 * k * pi * r / (4 * y_eff * std::sqrt(r_eff)), 2.0);
+  for (int it = 0; it < 50 && next != expected; ++it) {
+    expected = next;
+    next = std::pow(3 * k * pi * (4 * r - expected) / (16 * y_eff * std::sqrt(r_eff)), 2.0);
+  }
+  REQUIRE(expected > 5e-10);
+  REQUIRE(expected < 1e-9);
+  ParticleSystem p;
+  p.add(Vec3(-r + 0.65 * expected, 0, 0), r, m);
+  p.add(Vec3(r - 0.65 * expected, 0, 0), r, m);
+  SimulationConfig config;
+  config.dt = 1e-9;
+  config.gravity = Vec3::Zero();
+  Simulation<HertzSjkrModel> sim({m}, 0, p, Box{Vec3(-1e-3, -1e-3, -1e-3), Vec3(1e-3, 1e-3, 1e-3)}, config);
+  sim.run(60000);
+  const auto& q = sim.particles();
+  const double overlap = 2 * r - (q.position[0] - q.position[1]).norm();
+  CAPTURE(overlap);
+  CAPTURE(expected);
+  CHECK(overlap == doctest::Approx(expected).epsilon(1e-4));
+  CHECK(std::abs(q.velocity[0].x()) < 1e-9);   // at rest (m/s)
+  const double pull = k * pi * expected * (4 * r - expected) / 4;   // N
+  int contacts = 0;
+  sim.for_each_contact([&](std::size_t, long j, const PairForce& f) {
+    if (j < 0) return;
+    ++contacts;
+    CHECK(std::abs(f.normal_force) < 1e-6 * pull);   // elastic and cohesive cancel
   });
   CHECK(contacts == 1);
 }

@@ -474,10 +474,16 @@ class Simulation {
     // At a rebuild that rule keeps the state of the pairs that overlap; a law that defines its own
     // contact (JKR) holds bonds beyond overlap, which it would break at whatever step a rebuild fell.
     if constexpr (requires { typename Model::Cohesion; }) {
-      if constexpr (detail::DefinesContact<typename Model::Cohesion>)
+      if constexpr (detail::DefinesContact<typename Model::Cohesion>) {
         require(!config_.options.keep_history_until_rebuild, "options.keep_history_until_rebuild", 1,
                 "cannot be combined with a cohesion law that defines the contact (JKR): it would break bonds "
                 "in tension at neighbour rebuilds");
+        // Its normal force is the JKR law's own (formulas.md section 10): LIGGGHTS' limitForce clamp
+        // would be silently ignored.
+        require(!config_.options.limit_force, "options.limit_force", 1,
+                "cannot be combined with a cohesion law that defines the contact (JKR): its normal force is "
+                "the JKR law's, with no elastic and damping parts to clamp");
+      }
     }
   }
 
