@@ -117,18 +117,17 @@ int run_analyze(const std::vector<std::string>& argv) {
   const long bins = a.integer("--force-bins", static_cast<long>(o.force_bins));
   o.write_particles = !a.has("--no-particles");
   // Checks name the flag the user typed, before the file is read.
-  require(o.contact_factor >= 1 && o.contact_factor <= 2, "--contact-factor", o.contact_factor,
-          "must be in [1, 2] (as pack's analysis.contact_factor)");
-  require(o.margin_diameters >= 0, "--margin", o.margin_diameters, "must be >= 0");
-  require(o.rdf_bin_diameters > 0, "--rdf-bin", o.rdf_bin_diameters, "must be > 0");
-  require(o.rdf_max_diameters > o.rdf_bin_diameters, "--rdf-max", o.rdf_max_diameters, "must be larger than --rdf-bin");
-  require(o.rdf_max_diameters / o.rdf_bin_diameters <= 1e6, "--rdf-max", o.rdf_max_diameters,
-          "gives more than 1e6 bins of --rdf-bin");
-  require(o.profile_bin_diameters > 0, "--profile-bin", o.profile_bin_diameters, "must be > 0");
-  require(o.surface_window_diameters >= 0, "--surface-window", o.surface_window_diameters, "must be >= 0");
   require(bins >= 1 && bins <= 1000000, "--force-bins", static_cast<double>(bins), "must be in [1, 1e6]");
   o.force_bins = static_cast<std::size_t>(bins);
-  o.validate();
+  analysis::AnalysisOptionNames flags;
+  flags.contact_factor = "--contact-factor";
+  flags.margin_diameters = "--margin";
+  flags.rdf_max_diameters = "--rdf-max";
+  flags.rdf_bin_diameters = "--rdf-bin";
+  flags.profile_bin_diameters = "--profile-bin";
+  flags.surface_window_diameters = "--surface-window";
+  flags.force_bins = "--force-bins";
+  o.validate(flags);
 
   io::PackingReadOptions ro;
   if (const auto b = a.numbers("--box", 6); !b.empty()) {

@@ -234,16 +234,6 @@ json::Value time_step_json(const TimeStepReport& t) {
   return o;
 }
 
-analysis::AnalysisOptions analysis_options(const Scenario& s) {
-  analysis::AnalysisOptions o;
-  o.contact_factor = s.analysis.contact_factor;
-  o.margin_diameters = s.analysis.porosity_margin_diameters;
-  o.rdf_max_diameters = s.analysis.rdf_max_diameters;
-  o.rdf_bin_diameters = s.analysis.rdf_bin_diameters;
-  o.force_bins = static_cast<std::size_t>(s.analysis.force_bins);
-  return o;
-}
-
 /// Per-particle net contact force of the last step (N, gravity excluded; van der Waals across gaps
 /// included) and number of touching particle contacts, in the simulation's array order, for the VTK files.
 template <class Sim>
@@ -510,7 +500,7 @@ class PackRun {
   /// (the full analysis), with the equilibrium ratios of the stop rules.
   void structure_row(const MotionStats& m) {
     const auto packing = analysis::packing_from_simulation(sim_);
-    const analysis::AnalysisResult a = analysis::analyze(packing, analysis_options(s_));
+    const analysis::AnalysisResult a = analysis::analyze(packing, s_.analysis_options());
     const Equilibrium e = equilibrium(sim_, s_.run.gravity, m);
     const double d = a.mean_diameter;
     char line[512];
@@ -614,7 +604,7 @@ class PackRun {
     std::snprintf(checksum, sizeof checksum, "%016llx", static_cast<unsigned long long>(sim_.state_checksum()));
     summary.set("state_checksum", std::string(checksum));
     if (!interrupted) summary.set("analysis", analysis::analyze_and_write(analysis::packing_from_simulation(sim_),
-                                                                           analysis_options(s_), dir_));
+                                                                           s_.analysis_options(), dir_));
     // Atomically: a study reads this file to tell a finished run, possibly while it is written.
     io::write_file_atomically(dir_ / "summary.json", summary.dump() + "\n", "summary");
 

@@ -85,7 +85,7 @@ TEST_CASE("dempack analyze: malformed files exit 2 naming the line, bad flags na
   CHECK(r.err.find("--contact-factor") != std::string::npos);
   r = analyze({"cli_bad.txt", "--box", "0", "1", "0", "1", "0", "1", "--rdf-max", "1e9"});
   CHECK(r.status == 2);
-  CHECK(r.err.find("--rdf-max = ") != std::string::npos);   // the flag typed, not a scenario key
+  CHECK(r.err.find("--rdf-bin = 0.02: gives more than 1e6 bins of g(r) up to --rdf-max = 1000000000") != std::string::npos);   // the flags, not scenario keys
   CHECK(r.err.find("analysis.") == std::string::npos);
   r = analyze({"cli_bad.txt", "--frobnicate", "1"});
   CHECK(r.status == 2);

@@ -87,6 +87,19 @@ TEST_CASE("report: invalid options and packings are refused with the field named
   o = {};
   o.contact_factor = 0.9;
   CHECK(field_of(o) == "analysis.contact_factor");
+  o.contact_factor = 2.5;   // past any first neighbour shell
+  CHECK(field_of(o) == "analysis.contact_factor");
+  o = {};
+  o.rdf_bin_diameters = o.rdf_max_diameters;
+  CHECK(field_of(o) == "analysis.rdf_bin_diameters");
+  // A front end names the options by its own keys.
+  analysis::AnalysisOptionNames flags;
+  flags.rdf_bin_diameters = "--rdf-bin";
+  flags.rdf_max_diameters = "--rdf-max";
+  CHECK_THROWS_WITH_AS(o.validate(flags), "--rdf-bin = 5: must be in (0, --rdf-max)", InputError);
+  o.rdf_bin_diameters = 1e-6;
+  CHECK_THROWS_WITH_AS(o.validate(flags), "--rdf-bin = 1e-06: gives more than 1e6 bins of g(r) up to --rdf-max = 5",
+                       InputError);
 
   analysis::Packing bad = p;
   bad.radius[4] = -1;

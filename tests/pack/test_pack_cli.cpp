@@ -120,8 +120,9 @@ TEST_CASE("pack: bad input is refused with the field and value, exit 2, nothing 
       {dir.string(), "scenario = " + dir.string() + ": is a folder, not a scenario file"},
       // The analysis's limits, refused before the run rather than at its first structure row or
       // its end (where the run would be lost).
-      {"--set analysis.rdf_bin_diameters=1e-7", "analysis.rdf_bin_diameters = 1e-07: more than 1e6 bins"},
-      {"--set analysis.rdf_bin_diameters=5", "analysis.rdf_bin_diameters = 5: must be in (0, rdf_max_diameters)"},
+      {"--set analysis.rdf_bin_diameters=1e-7",
+       "analysis.rdf_bin_diameters = 1e-07: gives more than 1e6 bins of g(r) up to analysis.rdf_max_diameters = 5"},
+      {"--set analysis.rdf_bin_diameters=5", "analysis.rdf_bin_diameters = 5: must be in (0, analysis.rdf_max_diameters)"},
       // A single-value flag given twice with two values (the same value twice is accepted).
       {"--threads 1 --threads 2", "--threads = 1, then 2: given twice with different values"},
       // A forgotten value: the next flag is not taken as it.

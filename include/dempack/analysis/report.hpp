@@ -26,6 +26,7 @@
 #include <dempack/analysis/analysis_version.hpp>
 #include <dempack/analysis/coordination.hpp>
 #include <dempack/analysis/forces.hpp>
+#include <dempack/analysis/options.hpp>
 #include <dempack/analysis/packing.hpp>
 #include <dempack/analysis/porosity.hpp>
 #include <dempack/analysis/rdf.hpp>
@@ -33,37 +34,6 @@
 #include <dempack/core/json.hpp>
 
 namespace dempack::analysis {
-
-/// Lengths are in mean diameters of the packing.
-struct AnalysisOptions {
-  double contact_factor = 1.01;            ///< contact when distance < f (r_i + r_j) (the paper's 1.01)
-  double margin_diameters = 2;             ///< bulk porosity box: margin from walls, floor, surface
-  double rdf_max_diameters = 5;            ///< g(r) up to this r
-  double rdf_bin_diameters = 0.02;         ///< g(r) bin width
-  double profile_bin_diameters = 0.05;     ///< phi(z) bin width
-  double surface_window_diameters = 1;     ///< phi(z) smoothing window that defines h_bed
-  std::size_t force_bins = 50;             ///< bins of each force histogram
-  bool write_particles = true;             ///< write particles.csv
-
-  void validate() const {
-    require(contact_factor >= 1 && std::isfinite(contact_factor), "analysis.contact_factor", contact_factor,
-            "must be >= 1");
-    require(margin_diameters >= 0 && std::isfinite(margin_diameters), "analysis.margin_diameters",
-            margin_diameters, "must be >= 0");
-    require(rdf_bin_diameters > 0 && std::isfinite(rdf_bin_diameters), "analysis.rdf_bin_diameters",
-            rdf_bin_diameters, "must be > 0");
-    require(rdf_max_diameters > rdf_bin_diameters && std::isfinite(rdf_max_diameters), "analysis.rdf_max_diameters",
-            rdf_max_diameters, "must be larger than rdf_bin_diameters");
-    require(rdf_max_diameters / rdf_bin_diameters <= 1e6, "analysis.rdf_bin_diameters", rdf_bin_diameters,
-            "more than 1e6 bins up to rdf_max_diameters");
-    require(profile_bin_diameters > 0 && std::isfinite(profile_bin_diameters), "analysis.profile_bin_diameters",
-            profile_bin_diameters, "must be > 0");
-    require(surface_window_diameters >= 0 && std::isfinite(surface_window_diameters),
-            "analysis.surface_window_diameters", surface_window_diameters, "must be >= 0");
-    require(force_bins >= 1 && force_bins <= 1000000, "analysis.force_bins", static_cast<double>(force_bins),
-            "must be in [1, 1e6]");
-  }
-};
 
 struct AnalysisResult {
   AnalysisOptions options;

@@ -27,6 +27,7 @@
 
 #include <toml++/toml.h>
 
+#include <dempack/analysis/options.hpp>
 #include <dempack/contact/dispatch.hpp>
 #include <dempack/contact/options.hpp>
 #include <dempack/core/error.hpp>
@@ -191,6 +192,18 @@ struct Scenario {
   /// The output folder: output.out_dir, or runs/<name> when that is empty.
   std::string effective_out_dir() const { return output.out_dir.empty() ? "runs/" + name : output.out_dir; }
 
+  /// The options of the final analysis and of the structure rows (the library's defaults for what
+  /// the scenario does not set).
+  analysis::AnalysisOptions analysis_options() const {
+    analysis::AnalysisOptions o;
+    o.contact_factor = analysis.contact_factor;
+    o.margin_diameters = analysis.porosity_margin_diameters;
+    o.rdf_max_diameters = analysis.rdf_max_diameters;
+    o.rdf_bin_diameters = analysis.rdf_bin_diameters;
+    o.force_bins = static_cast<std::size_t>(analysis.force_bins);
+    return o;
+  }
+
   /// Throws InputError(field, value, why) for the first bad value. Geometry that depends on the
   /// drawn radii (the box height) is checked again by insert_particles, the time step by
   /// check_time_step.
@@ -273,21 +286,12 @@ struct Scenario {
             output.checkpoint_seconds, "must be >= 0 (0 = off)");
   }
 
+  // The analysis's own limits, checked here so that a run is refused before it starts, not when
+  // its first structure row or its final analysis is due.
   void validate_analysis() const {
-    require(analysis.contact_factor >= 1 && analysis.contact_factor <= 2, "analysis.contact_factor",
-            analysis.contact_factor, "must be in [1, 2]");
-    require(analysis.porosity_margin_diameters >= 0 && std::isfinite(analysis.porosity_margin_diameters),
-            "analysis.porosity_margin_diameters", analysis.porosity_margin_diameters, "must be >= 0");
-    require(analysis.rdf_max_diameters > 0 && std::isfinite(analysis.rdf_max_diameters), "analysis.rdf_max_diameters",
-            analysis.rdf_max_diameters, "must be > 0");
-    // The analysis's own limits (analysis::AnalysisOptions::validate), checked here so that a run
-    // is refused before it starts, not when its first structure row or its final analysis is due.
-    require(analysis.rdf_bin_diameters > 0 && analysis.rdf_bin_diameters < analysis.rdf_max_diameters,
-            "analysis.rdf_bin_diameters", analysis.rdf_bin_diameters, "must be in (0, rdf_max_diameters)");
-    require(analysis.rdf_max_diameters / analysis.rdf_bin_diameters <= 1e6, "analysis.rdf_bin_diameters",
-            analysis.rdf_bin_diameters, "more than 1e6 bins up to rdf_max_diameters");
-    require(analysis.force_bins >= 1 && analysis.force_bins <= 1'000'000, "analysis.force_bins",
-            static_cast<double>(analysis.force_bins), "must be in [1, 1e6]");
+    analysis::AnalysisOptionNames keys;
+    keys.margin_diameters = "analysis.porosity_margin_diameters";
+    analysis_options().validate(keys);
   }
 };
 
