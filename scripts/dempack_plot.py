@@ -558,10 +558,11 @@ def draw_series(ax, x: np.ndarray, mean: np.ndarray, ci: np.ndarray, paper: np.n
                 marker: str, ls: str, label: str, replicated: bool) -> None:
     """Our values as filled markers with CI bars; the paper's as open markers of the same colour. Where
     the study has replicates (`replicated`), a cell of one seed, which has no CI, is a white-filled
-    marker, so that it does not pass for a cell whose CI is too small to see."""
+    marker, so that it does not pass for a cell whose CI is too small to see; so is a cell whose seeds tied
+    (equal values: no CI either)."""
     yerr = None if np.all(np.isnan(ci)) else np.where(np.isnan(ci), 0.0, ci)
     ax.errorbar(x, mean, yerr=yerr, color=color, marker=marker, ms=4, ls=ls, lw=1.2, capsize=2.5, label=label)
-    one = n == 1
+    one = (n == 1) | ((n > 1) & np.isnan(ci))
     if replicated and np.any(one):
         ax.plot(x[one], mean[one], ls="none", marker=marker, ms=4, mfc="white", mec=color, mew=1.0, zorder=3)
     if not np.all(np.isnan(paper)):
@@ -572,14 +573,15 @@ def paper_marker_legend(ax, single_seed_cells: bool = False) -> None:
     """Adds the legend entries explaining the open markers (and the white-filled ones, where drawn)."""
     ax.plot([], [], ls="none", marker="o", ms=7, mfc="none", mec="black", label="open markers: paper (Tables 2-7)")
     if single_seed_cells:
-        ax.plot([], [], ls="none", marker="o", ms=4, mfc="white", mec="black", label="white: one seed, no CI")
+        ax.plot([], [], ls="none", marker="o", ms=4, mfc="white", mec="black", label="white: one seed (or tied seeds), no CI")
 
 
 def replicated_with_single_seeds(vals: dict) -> tuple[bool, bool]:
-    """(the study has replicates, some of its cells have one seed only)."""
+    """(the study has replicates, some of its cells have no CI: one seed only, or tied seeds)."""
     counts = [v[3] for v in vals.values() if not math.isnan(v[3])]
     replicated = bool(counts) and max(counts) > 1
-    return replicated, replicated and min(counts) == 1
+    no_ci = any(v[3] == 1 or (v[3] > 1 and math.isnan(v[1])) for v in vals.values() if not math.isnan(v[3]))
+    return replicated, replicated and no_ci
 
 
 def plot_quantity_paper(s: Study, quantity: str, stem: str, written: list[Path]) -> None:
@@ -820,7 +822,7 @@ def plot_quantity_generic(s: Study, quantity: str, written: list[Path]) -> None:
     if any(not math.isnan(v[2]) for v in vals.values()):
         paper_marker_legend(ax, single_seeds)
     elif single_seeds:
-        ax.plot([], [], ls="none", marker="o", ms=4, mfc="white", mec="black", label="white: one seed, no CI")
+        ax.plot([], [], ls="none", marker="o", ms=4, mfc="white", mec="black", label="white: one seed (or tied seeds), no CI")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
     header(fig, f"{quantity_label(quantity)} against {xa.name}", s.caption(), s.note)
     save(fig, s.dir / "figures", f"quantity_{quantity}", written)

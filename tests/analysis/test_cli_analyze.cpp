@@ -5,6 +5,8 @@
 
 #include "support/run_dempack.hpp"
 
+#include <dempack/core/json.hpp>
+
 
 #include <array>
 #include <cstdio>
@@ -53,6 +55,28 @@ TEST_CASE("dempack analyze: a text packing with --box writes summary.json and th
   CHECK(json.find("\"command\": \"analyze\"") != std::string::npos);
   CHECK(json.find("\"box_source\": \"option\"") != std::string::npos);
   CHECK(json.find("\"particles\": 108") != std::string::npos);
+  // The bed's exact answers (spheres of d in cells of d, centres at (k + 1/2) d):
+  //  - pairs: 6 x 6 x 2 vertical + 2 x 6 x 5 x 3 horizontal = 72 + 180 = 252, so
+  //    Z = 504 / 108 = 14/3; walls: the floor's 36 and four sides' 18 each (not the raised lid), 108;
+  //  - bed porosity 1 - pi/6 (the lattice's, h_bed at the top face 3 d);
+  //  - bulk box z in [0.75 d, 2.25 d] (margins shrunk to a quarter of the bed), over whole cells
+  //    across: phi(z) = pi (1/4 - u^2) at distance u from a layer's mid-plane, so its mean is
+  //    (pi/6 + 2 pi int_{1/4}^{1/2} (1/4 - u^2) du) / 1.5 = 7 pi / 48.
+  const auto v = dempack::json::parse(json);
+  const auto number = [&](std::initializer_list<std::string_view> path) {
+    const auto* x = v.find_path(path);
+    REQUIRE(x != nullptr);
+    return x->number();
+  };
+  CHECK(number({"analysis", "coordination", "pair_contacts"}) == 252);
+  CHECK(number({"analysis", "coordination", "wall_contacts"}) == 108);
+  CHECK(number({"analysis", "coordination", "mean"}) == doctest::Approx(14.0 / 3.0).epsilon(1e-14));
+  CHECK(number({"analysis", "coordination", "mean_with_walls"}) == doctest::Approx(17.0 / 3.0).epsilon(1e-14));
+  CHECK(number({"analysis", "coordination", "rattlers"}) == 0);
+  const double pi = 3.14159265358979323846;
+  CHECK(number({"analysis", "porosity", "bed", "porosity"}) == doctest::Approx(1 - pi / 6).epsilon(1e-12));
+  CHECK(number({"analysis", "porosity", "bed", "h_bed_diameters"}) == doctest::Approx(3.0).epsilon(1e-12));
+  CHECK(number({"analysis", "porosity", "bulk", "solid_fraction"}) == doctest::Approx(7 * pi / 48).epsilon(1e-12));
   CHECK(std::filesystem::exists("cli_bed_out/rdf.csv"));
   CHECK(std::filesystem::exists("cli_bed_out/solid_fraction_profile.csv"));
   std::filesystem::remove_all("cli_bed_out");

@@ -171,3 +171,27 @@ TEST_CASE("force distribution files: the density of exponential forces, bin by b
   // The mean of the exponential samples is f0 (to the quantile rule's error at the tail).
   CHECK(mean == doctest::Approx(f0).epsilon(2e-4));
 }
+
+TEST_CASE("forces: a contact held by cohesion, with a tangential part, and a sphere on two walls") {
+  // Pair (1, 0) pulls: F_n = -1e-7 N on sphere 1, with a sideways 3e-8 N; sphere 0 also rests on the
+  // floor (2e-7 N up) and presses a side wall (1e-7 N along +x). By hand: |F_pair| =
+  // sqrt(1e-14 + 9e-16) N; the net on 0 is -(3e-8, 0, -1e-7) + (0, 0, 2e-7) + (1e-7, 0, 0) =
+  // (7e-8, 0, 3e-7) N.
+  analysis::Packing p = stack_geometry();
+  p.contacts = std::vector<analysis::ContactRecord>{{1, 0, -1e-7, Vec3(3e-8, 0, -1e-7)},
+                                                    {0, -1 - 4, 2e-7, Vec3(0, 0, 2e-7)},
+                                                    {0, -1 - 0, 1e-7, Vec3(1e-7, 0, 0)}};
+  const auto f = analysis::force_statistics(p);
+  const double pair = std::sqrt(1e-14 + 9e-16);
+  CHECK(f.pair.tensile == 1);
+  CHECK(f.wall.tensile == 0);
+  CHECK(f.pair.normal == std::vector<double>{1e-7});   // |F_n|: the histogram holds magnitudes
+  REQUIRE(f.pair.magnitude.size() == 1);
+  CHECK(f.pair.magnitude[0] == doctest::Approx(pair).epsilon(1e-15));
+  CHECK(f.wall.normal == std::vector<double>{2e-7, 1e-7});
+  REQUIRE(f.net.size() == 2);
+  CHECK(f.net[1] == doctest::Approx(pair).epsilon(1e-15));
+  CHECK(f.net[0] == doctest::Approx(std::sqrt(49e-16 + 9e-14)).epsilon(1e-15));
+  CHECK(f.sum_of_magnitudes[0] == doctest::Approx(pair + 3e-7).epsilon(1e-15));
+  CHECK(f.sum_of_magnitudes[1] == doctest::Approx(pair).epsilon(1e-15));
+}

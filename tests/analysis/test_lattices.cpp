@@ -63,6 +63,25 @@ TEST_CASE("lattices: interior particles have Z = 6, 8, 12 at f = 1.01, none more
   }
 }
 
+TEST_CASE("lattices: a simple-cubic block that fills its box touches a wall wherever it misses a neighbour") {
+  // Spheres of radius a/2 at (i + 1/2) a in [0, n a]^3: each face sphere is a/2 from its wall, a
+  // contact by the mirror rule. So every sphere has 6 contacts with the walls counted, and the
+  // walls carry 6 n^2 of them; raise the lid and the top layer loses its wall: 6 - 1/n.
+  const double a = 3e-4;   // m
+  for (int n : {3, 5}) {
+    CAPTURE(n);
+    const auto filled = analysis::coordination(test::lattice(test::Lattice::simple_cubic, n, a), 1.01);
+    CHECK(filled.wall_contact_count == static_cast<std::size_t>(6 * n * n));
+    CHECK(filled.with_walls.all == 6.0);
+    CHECK(filled.with_walls.distribution.size() == 7);   // Z = 6 only
+    CHECK(filled.with_walls.distribution[6] == static_cast<std::size_t>(n * n * n));
+    CHECK(filled.pairs_only.all == doctest::Approx(6.0 * (n - 1) / n).epsilon(1e-15));   // 3 n^2 (n - 1) pairs
+    const auto open = analysis::coordination(test::lattice(test::Lattice::simple_cubic, n, a, n, (n + 1) * a), 1.01);
+    CHECK(open.wall_contact_count == static_cast<std::size_t>(5 * n * n));
+    CHECK(open.with_walls.all == doctest::Approx(6.0 - 1.0 / n).epsilon(1e-15));
+  }
+}
+
 TEST_CASE("lattices: a contact factor past the second shell adds it (BCC: 8 + 6 = 14 at f = 1.2)") {
   // BCC's second neighbours are at a = 1.1547 d: inside 1.2 d, outside 1.01 d.
   const double a = 1.0;

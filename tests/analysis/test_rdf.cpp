@@ -133,3 +133,41 @@ TEST_CASE("rdf: the same bits for 1 and 3 threads") {
   CHECK(differ == 0);
 }
 #endif
+
+TEST_CASE("rdf: the normalisation is exact on a lattice whose shells all lie inside the domain") {
+  // A 4 x 4 x 4 simple-cubic block of spacing 1 in the middle of the box [0, 14]^3: every shell up
+  // to r = 5 around every centre (5.5 to 8.5 on each axis) is whole, so the shell-box correction is
+  // the full shell and g = g_ideal = 2 n_k / (rho N (4/3) pi (r1^3 - r0^3)), rho = 64 / 14^3. Bins of
+  // 1/49.5 put the shells at 1, sqrt 2, sqrt 3 and sqrt 5 well inside bins 49, 70, 85 and 110.
+  // The pairs, by direction: 3 axes x 48; 6 face diagonals x 36; 4 body diagonals x 27;
+  // 12 (2, 1, 0) directions x 24.
+  analysis::Packing p;
+  p.box.lo = Vec3::Zero();
+  p.box.hi = Vec3::Constant(14.0);
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) p.add(Vec3(5.5 + i, 5.5 + j, 5.5 + k), 0.5);
+  const double w = 1 / 49.5;
+  const auto rdf = analysis::radial_distribution(p, p.box, 5.0, w);
+  REQUIRE(rdf.particles == 64);
+  CHECK(rdf.number_density == doctest::Approx(64 / (14.0 * 14.0 * 14.0)).epsilon(1e-15));
+  const std::size_t shell_bins[4] = {49, 70, 85, 110};
+  const std::uint64_t shell_pairs[4] = {144, 216, 108, 288};
+  for (int s = 0; s < 4; ++s) {
+    const std::size_t k = shell_bins[s];
+    CAPTURE(k);
+    CHECK(rdf.pairs[k] == shell_pairs[s]);
+    const double r0 = static_cast<double>(k) * w, r1 = static_cast<double>(k + 1) * w;
+    const double expected = 2.0 * static_cast<double>(shell_pairs[s]) * 14 * 14 * 14 /
+                            (64.0 * 64.0 * (4.0 / 3.0) * pi * (r1 * r1 * r1 - r0 * r0 * r0));
+    CHECK(rdf.g[k] == doctest::Approx(expected).epsilon(1e-12));
+  }
+  CHECK(rdf.g[49] == doctest::Approx(759.97133488).epsilon(1e-9));   // the value above, worked by hand
+  std::uint64_t below_contact = 0;
+  for (std::size_t k = 0; k < 49; ++k) below_contact += rdf.pairs[k];
+  CHECK(below_contact == 0);
+  for (std::size_t k = 0; k < rdf.size(); ++k) {
+    CAPTURE(k);
+    CHECK(rdf.g[k] == doctest::Approx(rdf.g_ideal[k]).epsilon(1e-12));
+  }
+}

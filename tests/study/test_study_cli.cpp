@@ -352,7 +352,15 @@ TEST_CASE("study: 3 shards and a merge give the report of the study run in one g
   CHECK(!cells_csv[0].at("ci95_half").empty());
 
   // A shard alone reports only its own runs; merging two studies that differ is refused.
-  CHECK(read_csv(fs::path("tiny_s1") / "results.csv").size() == 8);
+  // results.csv lists every run of the study; shard 1/3 finished runs 1, 4 and 7 of the 8 (round robin).
+  const auto one_rows = read_csv(fs::path("tiny_one") / "results.csv");
+  const auto s1_rows = read_csv(fs::path("tiny_s1") / "results.csv");
+  REQUIRE(one_rows.size() == 8);
+  REQUIRE(s1_rows.size() == 8);
+  std::vector<std::string> s1_finished;
+  for (const auto& r : s1_rows)
+    if (r.at("status") == "finished") s1_finished.push_back(r.at("folder"));
+  CHECK(s1_finished == std::vector<std::string>{one_rows[0].at("folder"), one_rows[3].at("folder"), one_rows[6].at("folder")});
   std::ofstream("other_study.toml") << std::string(tiny_study).replace(std::string(tiny_study).find("replicates = 2"), 14, "replicates = 1");
   const auto other = run_dempack("study", {"other_study.toml", "--out", "tiny_other", "--print"});
   REQUIRE(other.status == 0);

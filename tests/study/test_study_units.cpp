@@ -71,15 +71,25 @@ TEST_CASE("estimate: mean, sample standard deviation and the t interval, NaN lef
   CHECK(dempack::study::estimate({}).count == 0);
 }
 
-TEST_CASE("estimate: replicates equal to rounding have a zero interval, and no difference in CIs") {
-  // Three coordination numbers that agree to the last bits: not a spread of 1e-16.
-  const double z = 4.52;
-  const auto e = dempack::study::estimate({z, z * (1 + 1e-16), z});
-  CHECK(e.half_width == 0);
-  CHECK(std::isnan(dempack::study::detail::diff_over_ci(e, 4.0)));
+TEST_CASE("estimate: replicates that agree exactly are tied, with no interval and no difference in CIs") {
+  // Two coordination numbers of 1000-sphere beds that repeat (Z moves in steps of 2/N), and three
+  // RDF peaks in the same bin whose mean rounds (a spread of 1.3e-16, from results.csv).
+  const auto z = dempack::study::estimate({4.76, 4.76});
+  CHECK(z.tied);
+  CHECK(z.std_dev == 0);
+  CHECK(std::isnan(z.half_width));
+  CHECK(std::isnan(dempack::study::detail::diff_over_ci(z, 5.12)));
+  const auto peak = dempack::study::estimate({1.01, 1.01, 1.0100000000000002});
+  CHECK(peak.tied);
+  CHECK(std::isnan(peak.half_width));
+  CHECK(peak.mean == doctest::Approx(1.01));
   const auto spread = dempack::study::estimate({4.4, 4.5, 4.6});
+  CHECK_FALSE(spread.tied);
   CHECK(dempack::study::detail::diff_over_ci(spread, 4.0) ==
         doctest::Approx(0.5 / (4.302652730 * 0.1 / std::sqrt(3.0))));   // (mean - paper) / half-width
+  CHECK_FALSE(dempack::study::estimate({0.5}).tied);   // one run: no interval, but nothing tied
+  using dempack::study::detail::md_cell;
+  CHECK(md_cell(z, 5.12, 3, 3) == "4.76 (n = 2/3) (2 seeds tied: no CI) (paper 5.12)");
 }
 
 TEST_CASE("differences in CIs: two significant digits below 10, whole numbers from 10 up") {
@@ -214,6 +224,17 @@ TEST_CASE("md_cell: a cell short of its replicates says how many it has") {
   CHECK(md_cell(two, 0.454, 3, 2).find("(n = ") == std::string::npos);
   CHECK(md_cell(dempack::study::estimate({}), 0.454, 3, 3).find("no finished run") == 0);
   CHECK(md_cell(dempack::study::estimate({}), 0.454, 3, 3, "not run").find("not run (paper 0.454)") == 0);
+}
+
+TEST_CASE("md_cell: numbers keep their trailing zeros, as the paper prints them") {
+  using dempack::study::detail::md_cell;
+  using dempack::study::detail::short_num;
+  CHECK(short_num(4.0) == "4.00");
+  CHECK(short_num(0.66) == "0.660");
+  CHECK(short_num(1e-6) == "1.00e-06");
+  CHECK(short_num(240.0) == "240");
+  CHECK(short_num(0.5, 2) == "0.50");
+  CHECK(md_cell(dempack::study::estimate({3.9, 4.1}), 4.0, 3, 2).find("4.00 ± 1.3 (paper 4.00; ") == 0);
 }
 
 TEST_CASE("a table says which of its cells the study does not run, and which have no value") {

@@ -17,7 +17,15 @@
 //    interpolation between window centres). For a layered top this is the "equivalent flat
 //    surface": on a simple-cubic lattice the window of one diameter straddling the top face holds
 //    exactly half a layer, so h_bed is the lattice's top face and the bed porosity equals the
-//    lattice porosity. The free surface used for the bulk box's upper margin is h_bed too
+//    lattice porosity, where the bulk box spans whole layers (8 layers at the default margin).
+//    Two known limits, kept because the study records hold this definition:
+//     - in a thinner bed the shrunk bulk box cuts the layering, its solid fraction is not the
+//       lattice's, and neither is the level: 5 simple-cubic layers give h_bed = 4.975 d and a bed
+//       porosity of 0.4738 against 1 - pi/6 = 0.4764; on settled random beds, moving the margin or
+//       the window moves the bed porosity by 0.001-0.003;
+//     - h_bed is never above the highest sphere top, where the profile ends: a flat top whose
+//       level lies above it (3 simple-cubic layers: 3.04 d) reads the top face.
+//    The free surface used for the bulk box's upper margin is h_bed too
 //    (iterated: first with the highest sphere top, then with h_bed). Also reported: the same
 //    ratio with h_top = the highest sphere top, which counts the roughness of the surface as void.
 //

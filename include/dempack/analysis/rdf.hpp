@@ -13,7 +13,9 @@
 //
 // Bins are [k w, (k+1) w) from r = 0, so r = d is a bin edge when w divides d (the default 0.02 d):
 // the contacts of a settled monosized bed, at d less overlaps of about 1e-4 d, all fall in the bin
-// below it, and the first peak reads d - w/2 (0.99 d). Kept so: the study records made so far hold
+// below it, and the first peak reads d - w/2 (0.99 d) whatever the code that made the bed. Exact
+// contacts (a lattice, a hard-sphere generator's bed) fall on either side by rounding: two copies of
+// one simple-cubic lattice read 0.99 and 1.01. Kept so: the study records made so far hold
 // only these bins. A caller who wants the contact peak in the middle of a bin picks w with
 // d / w = n + 1/2 (for example w = d / 49.5).
 //

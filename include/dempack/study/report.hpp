@@ -152,12 +152,15 @@ inline std::string num(double v) {
   return buf;
 }
 
-/// A number for a Markdown table, to `digits` significant digits.
+/// A number for a Markdown table, to `digits` significant digits, trailing zeros kept: the paper
+/// prints 4.00 and 1.00E-06, and "4" would read as a value known to one digit.
 inline std::string short_num(double v, int digits = 3) {
   if (std::isnan(v)) return "-";
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  std::snprintf(buf, sizeof buf, "%#.*g", digits, v);
+  std::string s = buf;
+  if (!s.empty() && s.back() == '.') s.pop_back();   // "%#g" of 240 to 3 digits is "240."
+  return s;
 }
 
 inline void read_curves(const fs::path& dir, RunRecord& r) {
@@ -338,7 +341,7 @@ inline std::vector<std::string> axis_labels(const Study& s, const std::vector<st
 }
 
 /// (mean - paper) / CI half-width: how many CI half-widths dempack is from the paper (negative:
-/// dempack lower). NaN where the interval is unknown (K = 1) or zero (replicates all equal).
+/// dempack lower). NaN where there is no interval (K = 1, or the replicates tied).
 inline double diff_over_ci(const Estimate& e, double paper) {
   return e.half_width > 0 ? (e.mean - paper) / e.half_width : NAN;
 }
@@ -441,6 +444,7 @@ inline std::string md_cell(const Estimate& e, double paper, int digits, std::siz
   if (!std::isnan(e.half_width)) s += " ± " + short_num(e.half_width, 2);
   if (e.count > 0 && e.count < replicates)
     s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
+  if (e.tied) s += " (" + std::to_string(e.count) + " seeds tied: no CI)";
   if (!std::isnan(paper)) {
     s += " (paper " + short_num(paper, digits);
     if (const double d = diff_over_ci(e, paper); !std::isnan(d)) s += "; " + ci_units(d) + " CI";
@@ -495,16 +499,19 @@ inline std::vector<TableSpec> paper_table_specs(const PaperAxes& pa) {
                        "Porosity and coordination number for " + model_name + " without cohesion", c, ""});
     // Two readings of "magnitude of mean net contact force" (analysis/forces.hpp): the words say the
     // per-particle resultant, which in a settled bed balances the weight (about m g); the printed
-    // values (1.4 m g at 75 um rising to 4.1 m g at 120 um) have the size of a contact's force.
+    // values (1.4 to 4.4 m g of the paper's iron spheres) have the size of a contact's force.
     for (const auto& c : cohesive)
       for (const auto& n : none) {
         // One file per (cohesive, non-cohesive) pair of conditions: named by both when there are several.
         const std::string tag = none.size() > 1 ? c + "_" + n : c;
+        // The table holds both conditions, as the paper's: its title names them only where the study
+        // has several of either kind.
+        const std::string which = cohesive.size() > 1 || none.size() > 1 ? " (" + c + " and " + n + ")" : "";
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_net_force_N", c}, {"mean_net_force_N", n}},
-                         "Magnitude of mean net contact force (N) for " + model_name + with(c), tag, ""});
+                         "Magnitude of mean net contact force (N) for " + model_name + which, tag, ""});
         specs.push_back({hertz ? 6 : 7, m.label, {{"mean_contact_force_N", c}, {"mean_contact_force_N", n}},
-                         "The same table read as the mean force per contact (N), " + model_name + with(c),
-                         tag, "per_contact"});
+                         "The same table read as the mean force per contact (N), " + model_name + which, tag,
+                         "per_contact"});
       }
   }
   // In the paper's order, 2 to 7 (each model's tables were gathered together above).
@@ -550,9 +557,9 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
       md << "Porosity: " << quantities()[0].definition << ". Coordination number: " << quantities()[1].definition;
     else if (t.reading.empty())
       md << "Net force: " << quantities()[quantity_index(t.groups[0].first)].definition
-         << ". In a settled bed this resultant balances the particle's weight, so it is about m g (1.36e-7 N for a "
-            "75 um iron sphere) whatever the packing; the paper's values are 1.4 to 4.1 m g, the size of a contact's "
-            "force, which the next table compares"
+         << ". In a settled bed this resultant balances the particle's weight, so it is about m g (1.36e-7 N for the "
+            "paper's 75 um iron sphere) whatever the packing; the paper's values in Tables 6-7 are 1.4 to 4.4 m g of "
+            "its spheres (one probable misprint apart), the size of a contact's force, which the next table compares"
          << (t.number == 6 ? ". The paper's 2.20e-6 N (75 um, Gaussian, cohesion) is ten times its neighbours "
                              "(2.25e-7 without cohesion, 2.23e-7 in Table 7): probably a misprint of 2.20e-7, shown "
                              "as printed"
@@ -707,7 +714,9 @@ inline std::string write_report(const Study& s, const std::vector<StudyRun>& run
      << (s.replicates > 1 ? ", and the difference is (dempack - paper) / CI half-width (negative: dempack lower). "
                             "The paper's value is one run, which carries a run's own seed-to-seed noise: against it, a "
                             "difference up to sqrt(n + 1) half-widths (t s sqrt(1 + 1/n), n the cell's replicates; 2 at "
-                            "n = 3, 1.7 at n = 2) is within that noise"
+                            "n = 3, 1.7 at n = 2) is within that noise. A cell whose seeds agree exactly (\"seeds "
+                            "tied\", as a coordination number of 2/N steps can) has no CI: equal draws of a noisy "
+                            "quantity do not measure its spread"
                           : "")
      << ".\n";
   const std::string older = detail::older_analyses(runs, records);

@@ -26,13 +26,14 @@ inline double student_t_975(std::size_t dof) {
 }
 
 /// Mean and 95% confidence interval of replicate values. With one value (or none) the interval is
-/// unknown: half_width is NaN, which reports print as an empty cell. Replicates that agree to
-/// 1e-12 of their mean give a zero half-width.
+/// unknown: half_width is NaN, which reports print as an empty cell. So it is where the replicates
+/// agree (to 1e-12 of their mean): `tied`.
 struct Estimate {
   std::size_t count = 0;
   double mean = NAN;
   double std_dev = NAN;      ///< sample standard deviation (K - 1 in the denominator)
   double half_width = NAN;   ///< t_{0.975, K-1} s / sqrt(K)
+  bool tied = false;         ///< two or more values, all equal: no estimate of their spread
 
   double low() const { return mean - half_width; }
   double high() const { return mean + half_width; }
@@ -52,9 +53,15 @@ inline Estimate estimate(const std::vector<double>& values) {
   for (double v : values)
     if (!std::isnan(v)) ss += (v - e.mean) * (v - e.mean);
   e.std_dev = std::sqrt(ss / static_cast<double>(e.count - 1));
-  // Replicates equal to rounding (a coordination number that repeats exactly, an RDF peak in the
-  // same bin) have no spread, not one of 1e-16: a difference in such "CIs" would mean nothing.
-  if (e.std_dev <= 1e-12 * std::abs(e.mean)) e.std_dev = 0;
+  // Replicates that agree exactly: a coordination number repeats (it moves in steps of 2/N), an RDF
+  // peak falls in the same bin. Their s = 0 (or 1e-16, from rounding the sum) is a draw of a noisy
+  // quantity, not a measured absence of noise: a zero-width interval would claim a precision the
+  // runs do not have, so there is none, as for one run.
+  if (e.std_dev <= 1e-12 * std::abs(e.mean)) {
+    e.std_dev = 0;
+    e.tied = true;
+    return e;
+  }
   e.half_width = student_t_975(e.count - 1) * e.std_dev / std::sqrt(static_cast<double>(e.count));
   return e;
 }
