@@ -490,3 +490,119 @@ TEST_CASE("json::parse reads what the writer writes") {
   CHECK_THROWS_AS(json::parse("[1, 2"), std::runtime_error);
   CHECK_THROWS_AS(json::parse("{} x"), std::runtime_error);
 }
+
+TEST_CASE("the paper's tables: each of the 180 positions holds its own cell's value and the paper's beside it") {
+  // Records of the full paper grid whose every value names its cell: 1 + 1000 radius + 100
+  // distribution + 10 model + cohesion (axis indices), plus 10000 per quantity. Each table CSV
+  // position must decode to the cell its row (radius) and column (quantity, condition,
+  // distribution) name, in the table's model, and carry that cell's printed paper value: a swapped
+  // row, column, condition half or model would show here.
+  const Study study = Study::paper_grid();
+  const auto runs = study.runs();
+  const auto axis = [&](std::string_view name) {
+    for (std::size_t a = 0; a < study.axes.size(); ++a)
+      if (study.axes[a].name == name) return a;
+    FAIL("no axis " << name);
+    return std::size_t{0};
+  };
+  const std::size_t ir = axis("radius"), id = axis("distribution"), im = axis("model"), ic = axis("cohesion");
+  const auto& qs = dempack::study::quantities();
+  const auto code = [&](const std::vector<std::size_t>& v, std::size_t q) {
+    return 1.0 + 1000.0 * v[ir] + 100.0 * v[id] + 10.0 * v[im] + v[ic] + 10000.0 * q;
+  };
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    records[k] = dempack::study::RunRecord{};
+    records[k]->analysis_version = dempack::analysis::analysis_version;
+    for (std::size_t q = 0; q < qs.size(); ++q) records[k]->values.push_back(code(runs[k].value, q));
+  }
+  const std::filesystem::path dir = "report_all_positions";
+  std::filesystem::remove_all(dir);
+  dempack::study::write_report(study, runs, records, dir);
+  const auto index_of = [&](std::size_t a, std::string_view label) {
+    const auto& vals = study.axes[a].values;
+    for (std::size_t k = 0; k < vals.size(); ++k)
+      if (vals[k].label == label) return k;
+    FAIL("no value " << label);
+    return std::size_t{0};
+  };
+  struct Table {
+    const char* file;
+    const char* model;
+    std::vector<std::string> conditions;
+    std::vector<std::string> quantities;
+  };
+  const std::vector<Table> tables = {
+      {"table_2.csv", "hertz", {"cohesion"}, {"porosity", "coordination_number"}},
+      {"table_3.csv", "hooke", {"cohesion"}, {"porosity", "coordination_number"}},
+      {"table_4.csv", "hertz", {"none"}, {"porosity", "coordination_number"}},
+      {"table_5.csv", "hooke", {"none"}, {"porosity", "coordination_number"}},
+      {"table_6.csv", "hertz", {"cohesion", "none"}, {"mean_net_force_N"}},
+      {"table_7.csv", "hooke", {"cohesion", "none"}, {"mean_net_force_N"}},
+      {"table_6_per_contact.csv", "hertz", {"cohesion", "none"}, {"mean_contact_force_N"}},
+      {"table_7_per_contact.csv", "hooke", {"cohesion", "none"}, {"mean_contact_force_N"}},
+  };
+  std::size_t positions = 0;
+  for (const Table& t : tables) {
+    CAPTURE(t.file);
+    const auto csv = dempack::study::detail::read_csv(dir / t.file);
+    REQUIRE(csv.rows.size() == 5);
+    for (const auto& row : csv.rows) {
+      const std::string radius = row[csv.column("radius", t.file)];
+      for (const std::string& q : t.quantities)
+        for (const std::string& c : t.conditions)
+          for (const char* d : {"monosized", "uniform", "gaussian"}) {
+            const std::string col = q + "_" + c + "_" + d;
+            CAPTURE(radius);
+            CAPTURE(col);
+            std::vector<std::size_t> v(study.axes.size(), 0);
+            v[ir] = index_of(ir, radius);
+            v[id] = index_of(id, d);
+            v[im] = index_of(im, t.model);
+            v[ic] = index_of(ic, c);
+            CHECK(std::stod(row[csv.column(col, t.file)]) == code(v, dempack::study::detail::quantity_index(q)));
+            const std::string paper_q = q.rfind("mean_", 0) == 0 ? "mean_net_contact_force_N" : q;
+            const double paper = dempack::study::paper_value(t.model, c, radius, d, paper_q).value;
+            REQUIRE(!std::isnan(paper));
+            CHECK(std::stod(row[csv.column(col + "_paper", t.file)]) == paper);
+            CHECK(row[csv.column(col + "_n", t.file)] == "1");
+            ++positions;
+          }
+    }
+  }
+  CHECK(positions == 5 * 3 * (4 * 2 + 4 * 2));   // 120 porosity and Z positions, 60 + 60 force readings
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("two model values read as one paper model get a table file each") {
+  // A Hertz variant beside the Hertz model: both are "hertz" to the paper's tables, so each has its
+  // own Table 2 (and 4, 6), named by its label; one file would hold only the last written.
+  Study study = Study::paper_grid();
+  dempack::StudyValue* hertz = nullptr;
+  for (auto& a : study.axes)
+    if (a.name == "model")
+      for (auto& v : a.values)
+        if (v.label == "hertz") hertz = &v;
+  REQUIRE(hertz != nullptr);
+  dempack::StudyValue soft = *hertz;
+  soft.label = "hertz-soft";
+  soft.set.push_back("material.young_modulus=2e9");
+  for (auto& a : study.axes)
+    if (a.name == "model") a.values.push_back(soft);
+  const auto runs = study.runs();
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    records[k] = dempack::study::RunRecord{};
+    records[k]->analysis_version = dempack::analysis::analysis_version;
+    records[k]->values.assign(dempack::study::quantities().size(), 0.5 + 0.01 * static_cast<double>(k));
+  }
+  const std::filesystem::path dir = "report_two_hertz";
+  std::filesystem::remove_all(dir);
+  dempack::study::write_report(study, runs, records, dir);
+  CHECK(std::filesystem::exists(dir / "table_2_hertz.csv"));
+  CHECK(std::filesystem::exists(dir / "table_2_hertz-soft.csv"));
+  CHECK(std::filesystem::exists(dir / "table_6_hertz-soft_per_contact.csv"));
+  CHECK_FALSE(std::filesystem::exists(dir / "table_2.csv"));
+  CHECK(std::filesystem::exists(dir / "table_3.csv"));   // Hooke is alone
+  std::filesystem::remove_all(dir);
+}

@@ -370,6 +370,7 @@ inline void write_results(const Study& s, const std::vector<StudyRun>& runs,
   std::string h = "folder," + axis_header(s) + ",replicate,seed,status,stop_reason,particles,steps,simulated_time_s,"
                   "wall_seconds,final_mean_speed_m_s,state_checksum";
   for (const Quantity& q : quantities()) h.append(",").append(q.name);
+  h.append(",analysis_version");   // which runs an older analysis leaves out of a quantity
   CsvOut f(dir / "results.csv", h);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     std::vector<std::string> row = {runs[k].folder};
@@ -384,6 +385,7 @@ inline void write_results(const Study& s, const std::vector<StudyRun>& runs,
       row.push_back(num(v));
     row.push_back(r ? r->state_checksum : "");
     for (std::size_t q = 0; q < quantities().size(); ++q) row.push_back(r ? num(r->values[q]) : "");
+    row.push_back(r ? std::to_string(r->analysis_version) : "");
     f.row(row);
   }
 }
@@ -549,7 +551,12 @@ inline void write_paper_tables(const Study& s, const PaperAxes& pa, const std::v
         }
     if (!any) continue;
     const bool two_conditions = t.groups[0].second != t.groups[1].second;
-    const std::string csv_name = "table_" + std::to_string(t.number) +
+    // Two model values read as one paper model (two Hertz variants) each get their Table 2: named
+    // by the model too, or the second would overwrite the first.
+    const std::string paper_model = pa.model->find(t.model)->paper;
+    const auto sharing = std::count_if(pa.model->values.begin(), pa.model->values.end(),
+                                       [&](const auto& v) { return v.paper == paper_model; });
+    const std::string csv_name = "table_" + std::to_string(t.number) + (sharing > 1 ? "_" + t.model : "") +
                                  (t.tag == "cohesion" || t.tag == "none" ? "" : "_" + t.tag) +
                                  (t.reading.empty() ? "" : "_" + t.reading) + ".csv";
     md << "\n### Table " << t.number << ": " << t.title << "\n\n";
