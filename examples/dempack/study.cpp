@@ -199,6 +199,9 @@ Study build_study(const Args& a) {
       if (!axis.key.empty() && axis.key == key)
         throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
                                          axis.name + "=<label> to choose its values");
+    // A malformed or unknown --set is named by the flag here, before the study's list holds it.
+    Scenario probe = study.base_scenario();
+    probe.apply_override(s);
     study.set.push_back(s);
   }
   // As `dempack pack --allow-large-dt`, for every run (what the time-step refusal advises).

@@ -18,6 +18,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -233,6 +234,16 @@ TEST_CASE("study: bad input is refused before any work, naming the flag or field
   check({"--only", "cohesion=none", "--set", "model.cohesion=vdw"}, "condition cohesion=none");
   check({"--reading", "surface-energy", "--set", "material.surface_energy=0.5"}, "material.surface_energy=0.5");
   check({"--quick", "--reduced"}, "--quick");
+  // A malformed or unknown override: named by the flag on the command line, by `set` in a file.
+  check({"--print", "--set", "run.dt"}, "--set = run.dt: expected section.key=value");
+  check({"--print", "--set", "run.bogus=1"}, "run.bogus = 1: unknown scenario key");
+  for (const auto& [entry, message] : std::vector<std::pair<std::string, std::string>>{
+           {"run.dt", "error: set = run.dt: expected section.key=value"},
+           {"run.bogus=1", "error: set: run.bogus = 1: unknown scenario key"}}) {
+    std::ofstream("bad_set_study.toml") << "name = \"b\"\nbase = \"default\"\nset = [\"" << entry
+                                        << "\"]\n[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [1e-4]\n";
+    check({"bad_set_study.toml", "--print"}, message);
+  }
   check({"no_such_study.toml"}, "no_such_study.toml");
   std::ofstream("broken_study.toml") << "name = \"b\"\n[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [1e-4, \n";
   check({"broken_study.toml"}, "broken_study.toml");

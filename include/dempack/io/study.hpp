@@ -448,7 +448,16 @@ inline Scenario Study::base_scenario() const {
   if (base == "paper") s = Scenario::paper();
   else if (base == "default") s = Scenario::reduced_default();
   else s = Scenario::parse_toml_file(base, Scenario::paper());
-  for (const auto& o : set) s.apply_override(o);
+  for (const auto& o : set) {
+    try {
+      s.apply_override(o);
+    } catch (const InputError& e) {
+      // Named by the study's list, not by the command line's flag (whose entries the command
+      // checks as it reads them).
+      if (e.field() == "--set") throw InputError("set", o, e.why());
+      throw e.within("set: ");
+    }
+  }
   return s;
 }
 
