@@ -70,6 +70,7 @@ void bench_help() {
                "  --steps N                   steps to time (default 20000)\n"
                "  --dt S                      time step, s (default 1e-8; refused above 0.3 Rayleigh times\n"
                "                              of the smallest sphere, as by pack, unless --allow-large-dt)\n"
+               "  --allow-large-dt            accept a --dt above the stable limit, on purpose\n"
                "  --skin M                    Verlet skin, m (default 0: automatic, 0.2 x smallest radius)\n"
                "  --seed N                    seed of the dilute placement (default 1)\n"
                "  --make-dense-bed FILE       settle the dilute paper case (softened stiffness, larger dt,\n"

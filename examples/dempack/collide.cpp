@@ -37,7 +37,8 @@ void collide_help() {
                "  --cohesion-energy-density K  sJKR k, J/m^3\n"
                "  --hamaker A --min-separation H   van der Waals A_H (J) and h_min (m)\n"
                "  --surface-energy G           full JKR surface energy gamma, J/m^2 (W = 2 gamma)\n"
-               "  --limit-force                clamp elastic + damping normal force at 0 (LIGGGHTS limitForce)\n";
+               "  --limit-force                clamp elastic + damping normal force at 0 (LIGGGHTS limitForce)\n"
+               "  --allow-large-dt             accept a --dt above the stable limit, on purpose\n";
 }
 
 }  // namespace

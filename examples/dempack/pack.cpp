@@ -15,6 +15,7 @@
 #include <charconv>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -292,8 +293,15 @@ StepRows read_step_rows(const fs::path& file) {
 
 /// Keeps the whole rows of a step-keyed CSV up to `step` (a resumed run writes the later ones
 /// again). Rewritten atomically: a kill meanwhile leaves the file as it was, never empty.
-void truncate_rows(const fs::path& file, std::uint64_t step) {
-  if (!fs::exists(file)) return;
+/// A missing file (removed by hand, or by a `--force` killed while clearing the folder before it
+/// removed the checkpoint, as older versions could be) starts again with its header, and a warning.
+void truncate_rows(const fs::path& file, std::uint64_t step, const char* header) {
+  if (!fs::exists(file)) {
+    std::cerr << "dempack pack: warning: " << file.string() << " is missing; it is written again from step " << step
+              << ", without the rows before it\n";
+    io::write_file_atomically(file, std::string(header) + "\n", "run history");
+    return;
+  }
   const StepRows r = read_step_rows(file);
   std::string kept = r.header.empty() ? "" : r.header + "\n";
   for (const auto& [row_step, line] : r.rows)
@@ -363,6 +371,8 @@ class PackRun {
       if (written_by_pack(name) && name != folder_lock_file && !scenario_file) old.push_back(e.path());
     }
     // summary.json first: a kill while clearing must not leave a folder that reads as finished.
+    // The checkpoint next: nor one that reads as resumable, with its history half removed.
+    std::stable_partition(old.begin(), old.end(), [](const fs::path& f) { return f.filename() == checkpoint_file; });
     std::stable_partition(old.begin(), old.end(), [](const fs::path& f) { return f.filename() == "summary.json"; });
     for (const auto& f : old) fs::remove_all(f);
     io::write_file_atomically(dir_ / "scenario.toml", s_.to_toml(), "scenario");
@@ -386,8 +396,8 @@ class PackRun {
     min_mean_speed_ = c.lowest_mean_speed;
     streak_ = c.equilibrium_streak;
     earlier_wall_seconds_ = c.wall_seconds;
-    truncate_rows(dir_ / "thermo.csv", c.step);
-    truncate_rows(dir_ / "structure.csv", c.step);
+    truncate_rows(dir_ / "thermo.csv", c.step, thermo_header);
+    if (s_.output.structure_every_steps) truncate_rows(dir_ / "structure.csv", c.step, structure_header);
     pvd_ = PvdCollection::load(dir_ / "particles.pvd");
     pvd_.drop_after(sim_.time());
     std::cerr << "dempack pack: resumed " << dir_.string() << " at step " << c.step << " (t = " << sim_.time()
@@ -448,22 +458,25 @@ class PackRun {
           rule_.tests_equilibrium() && step % s_.run.stop_check_every_steps == 0
               ? rule_.check_equilibrium(sim_.time(), equilibrium(sim_, s_.run.gravity, m), streak_)
               : StopReason::none;
-      const double seconds_since_ckpt = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall_).count();
-      if ((out.checkpoint_every_steps && step % out.checkpoint_every_steps == 0) ||
-          (out.checkpoint_seconds > 0 && seconds_since_ckpt >= out.checkpoint_seconds))
-        write_checkpoint_now();
-      // The stop rule first: an interruption at a step where the rule holds would otherwise let
-      // the resumed run go past the step where an uninterrupted one stops.
-      if (equilibrium_stop != StopReason::none) {
-        final_stats_ = m;
-        return equilibrium_stop;
-      }
-      if (step % stop_check_interval == 0 || step >= max_steps) {
+      StopReason stop = equilibrium_stop;
+      if (stop == StopReason::none && (step % stop_check_interval == 0 || step >= max_steps)) {
         const StopReason r = rule_.check(sim_.time(), m.mean_speed);
-        if (r != StopReason::none || step >= max_steps) {
-          final_stats_ = m;
-          return r == StopReason::none ? StopReason::time_cap : r;
-        }
+        if (r != StopReason::none || step >= max_steps) stop = r == StopReason::none ? StopReason::time_cap : r;
+      }
+      // No checkpoint at the step where the run stops. finish() writes the final files from this
+      // step's own contact forces; a run killed before they are all written resumes from the
+      // checkpoint before and comes back here by the same steps. From a checkpoint of this step it
+      // would have only the forces of an evaluation after read_state, which differ from the step's
+      // by one step's change, and so would its analysis (the state and its checksum would not).
+      const double seconds_since_ckpt = std::chrono::duration<double>(Clock::now() - last_checkpoint_wall_).count();
+      if (stop == StopReason::none && ((out.checkpoint_every_steps && step % out.checkpoint_every_steps == 0) ||
+                                       (out.checkpoint_seconds > 0 && seconds_since_ckpt >= out.checkpoint_seconds)))
+        write_checkpoint_now();
+      // The stop rule before the signal: an interruption at a step where the rule holds would
+      // otherwise let the resumed run go past the step where an uninterrupted one stops.
+      if (stop != StopReason::none) {
+        final_stats_ = m;
+        return stop;
       }
       if (g_signal != 0 || (req_.stop_after_steps && steps_this_session >= req_.stop_after_steps)) {
         final_stats_ = m;
@@ -556,11 +569,13 @@ class PackRun {
     // file: no step of this session has written it.
     if (!interrupted && (row_step_ != sim_.step_count() || last_row_step(dir_ / "thermo.csv") != sim_.step_count()))
       progress(final_stats_);
-    write_checkpoint_now();
-    // Killed after this checkpoint, a resumed run comes here again, and keeps the final snapshot
-    // and structure row the first pass wrote: written again they would hold the contact forces
-    // of the evaluation after read_state, which differ from the step's by one step's change.
-    // (The analysis below is made again from those; the state and its checksum are the same.)
+    // An interrupted run's checkpoint is what it resumes from. A finished run's comes last, after
+    // summary.json: until that is written a kill resumes from the checkpoint before the stop (see
+    // settle()), so that every final file is made from the stopping step's own forces.
+    if (interrupted) write_checkpoint_now();
+    // A folder from a dempack that checkpointed its stopping step, killed after that checkpoint,
+    // comes here at once on resume: it keeps the final snapshot and structure row its first pass
+    // wrote (written again they would hold the forces of the evaluation after read_state).
     if (!interrupted && (s_.output.snapshot_every_steps == 0 || sim_.step_count() % s_.output.snapshot_every_steps != 0) &&
         !has_snapshot_now())
       snapshot();
@@ -605,8 +620,13 @@ class PackRun {
     summary.set("state_checksum", std::string(checksum));
     if (!interrupted) summary.set("analysis", analysis::analyze_and_write(analysis::packing_from_simulation(sim_),
                                                                            s_.analysis_options(), dir_));
+    // Fault injection for the tests: the kill that this window (every final file written but this
+    // one, which marks the run finished) must survive.
+    if (!interrupted && std::getenv("DEMPACK_TEST_KILL_BEFORE_SUMMARY") != nullptr) std::raise(SIGKILL);
     // Atomically: a study reads this file to tell a finished run, possibly while it is written.
     io::write_file_atomically(dir_ / "summary.json", summary.dump() + "\n", "summary");
+    // The final state, for the record (a finished run is not resumed).
+    if (!interrupted) write_checkpoint_now();
 
     if (interrupted) {
       std::cerr << "dempack pack: interrupted at step " << sim_.step_count() << "; checkpoint written. Continue with: "

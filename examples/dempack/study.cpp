@@ -79,8 +79,9 @@ void study_help() {
       "                         lack replicates, read from DIR without writing; safe while the study runs\n"
       "  --report               write the report from every finished run (whatever --only selects), run nothing\n"
       "  --no-plots             no figures (otherwise drawn by dempack_plot.py when matplotlib is present)\n"
-      "Each run is DIR/scenarios/<folder>/ (rerun or inspect it alone with dempack pack); its log is\n"
-      "DIR/logs/<folder>.log. Interrupted (Ctrl-C) or killed, the same command continues where it stopped.\n"
+      "Each run is DIR/scenarios/<folder>/ (inspect it, or rerun it alone: dempack pack its scenario.toml\n"
+      "with --out elsewhere); its log is DIR/logs/<folder>.log. Interrupted (Ctrl-C) or killed, the same\n"
+      "command continues where it stopped.\n"
       "A run folder whose scenario.toml differs from the study's definition of that run (another dempack,\n"
       "or edited) is refused before any work, and left out of a report.\n"
       "Report: DIR/tables.md, table_*.csv, cells.csv, results.csv, curves_*.csv, figures/.\n";

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's study over a Slurm cluster: one shard per array task, then the merge.
 #
+#   mkdir -p runs                                                     # the log files' folder
 #   sbatch --array=1-20 examples/slurm/study_array.sbatch            # 60 runs: 3 per task
 #   sbatch --dependency=afterok:<array job id> examples/slurm/study_merge.sbatch
 #
@@ -8,7 +9,8 @@
 # 120 s before a task's time limit Slurm sends SIGTERM to `dempack study` (B: the batch shell, which
 # exec has made dempack itself; without B: only srun job steps get it, and there are none): the
 # running scenarios write their checkpoints and stop. Submit the array again and each task
-# continues where it stopped. To submit only some tasks again, give the array's full size, which
+# continues where it stopped (the stopped task counts as failed: submit the merge step again
+# after the new array). To submit only some tasks again, give the array's full size, which
 # the shard numbers depend on:  sbatch --array=3,7 --export=ALL,SHARDS=20 ...
 # Extra arguments go to `dempack study` (a study file, --replicates 3, --reduced, ...). The merge
 # step needs none: it reads the study from the shard folders.

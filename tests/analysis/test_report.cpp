@@ -68,6 +68,18 @@ TEST_CASE("report: without forces only the geometric tables are written") {
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("report: a table that cannot be written throws, naming it, and leaves no part of it") {
+  // A folder where the table's temporary would go stands in for a full disk: the write fails, and
+  // a run must not then write a summary that reads as finished.
+  const analysis::Packing p = test::lattice(test::Lattice::simple_cubic, 4, 1e-3);
+  const std::filesystem::path dir = "report_test_unwritable";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "rdf.csv.tmp");
+  CHECK_THROWS_WITH_AS(analysis::analyze_and_write(p, {}, dir), doctest::Contains("analysis table"), std::runtime_error);
+  CHECK_FALSE(std::filesystem::exists(dir / "rdf.csv"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("report: invalid options and packings are refused with the field named") {
   const analysis::Packing p = test::lattice(test::Lattice::simple_cubic, 3, 1.0);
   const auto field_of = [&](const analysis::AnalysisOptions& o) {

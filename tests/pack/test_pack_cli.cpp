@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <fcntl.h>
+#include <stdlib.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -220,6 +221,8 @@ TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an unint
 
   const Result rest = run("--resume " + b.string());
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
+  // From the checkpoint, not from the start (which would give the same bits too).
+  CHECK(rest.output.find("resumed " + b.string() + " at step 130000") != std::string::npos);
   const std::string summary = slurp(b / "summary.json");
   CHECK(json_string_field(summary, "state_checksum") == reference);
   CHECK(json_string_field(summary, "stop_reason") == "time_cap");
@@ -265,7 +268,27 @@ TEST_CASE("pack: a run killed with SIGKILL resumes from its last checkpoint to t
   }
   const Result rest = run("--resume " + b.string());
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
+  CHECK(rest.output.find("resumed " + b.string() + " at step " + std::to_string(step)) != std::string::npos);
   CHECK(json_string_field(slurp(b / "summary.json"), "state_checksum") == reference);
+}
+
+TEST_CASE("pack: a bed big enough for two threads, interrupted on one and resumed on two, ends in the same bits") {
+  // 260 spheres: above the solver's 256, below which it runs on the calling thread alone whatever
+  // --threads says. Strong gravity brings them down within 0.5 ms.
+  const std::string bed =
+      "--set particles.count=260 --set box.x=1e-3 --set box.y=1e-3 --set run.gravity=20000 --set run.max_time=0.0006 "
+      "--set output.progress_every_steps=20000 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
+  const fs::path a = fresh_dir("threads_whole"), b = fresh_dir("threads_split");
+  const Result whole = run(bed + " --threads 2 --out " + a.string());
+  REQUIRE_MESSAGE(whole.status == 0, whole.output);
+  const std::string summary = slurp(a / "summary.json");
+  CHECK(summary.find("\"contacts\": 0,") == std::string::npos);   // the bed has contacts at its end
+  REQUIRE(run(bed + " --threads 1 --out " + b.string() + " --stop-after-steps 40000").status == 0);
+  const Result rest = run("--resume " + b.string() + " --threads 2");
+  REQUIRE_MESSAGE(rest.status == 0, rest.output);
+  CHECK(rest.output.find("at step 40000") != std::string::npos);
+  CHECK(json_string_field(slurp(b / "summary.json"), "state_checksum") == json_string_field(summary, "state_checksum"));
+  CHECK(progress_rows(slurp(a / "thermo.csv")) == progress_rows(slurp(b / "thermo.csv")));
 }
 
 TEST_CASE("pack: damaged checkpoints and checkpoints of another model are refused") {
@@ -392,6 +415,35 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
   char last_snapshot[64];
   std::snprintf(last_snapshot, sizeof last_snapshot, "particles_%012llu.vtp", static_cast<unsigned long long>(stop_step));
   CHECK(slurp(k / last_snapshot) == slurp(a / last_snapshot));
+  // Killed while finishing, every final file written but the summary (a fault the program injects
+  // for tests), in a run that checkpoints every 10000 steps, the stopping step's multiple: no
+  // checkpoint of that step exists yet (it comes after the summary), so the resumed run starts from
+  // the one before and steps to the stop again. Every final file then holds the stopping step's own
+  // forces, not those of an evaluation after read_state.
+  const fs::path f = fresh_dir("ufr_killed_finishing");
+  ::setenv("DEMPACK_TEST_KILL_BEFORE_SUMMARY", "1", 1);
+  const Result killed = run(rule + " --set output.checkpoint_every_steps=10000 --out " + f.string());
+  ::unsetenv("DEMPACK_TEST_KILL_BEFORE_SUMMARY");
+  CHECK(killed.status != 0);
+  REQUIRE_FALSE(fs::exists(f / "summary.json"));
+  REQUIRE(fs::exists(f / "rdf.csv"));   // the final tables were written
+  const std::uint64_t before = stop_step - 10000;
+  CHECK(dempack::read_checkpoint(f / "checkpoint.bin").step == before);
+  std::ofstream(f / "force_distribution_pair.csv") << "f_lo_N,f_hi";   // as if cut short by the kill
+  const Result finishing = run("--resume " + f.string());
+  CAPTURE(finishing.output);
+  REQUIRE(finishing.status == 0);
+  CHECK(finishing.output.find("resumed " + f.string() + " at step " + std::to_string(before)) != std::string::npos);
+  for (const char* file : {"force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv",
+                           "particles.csv", "rdf.csv", "coordination_distribution.csv", "structure.csv", "particles.pvd"}) {
+    CAPTURE(file);
+    CHECK(slurp(f / file) == slurp(a / file));
+  }
+  const std::string finished = slurp(f / "summary.json");
+  const auto from = [](const std::string& json, const std::string& key) { return json.substr(json.find(key)); };
+  CHECK(from(finished, "\"analysis\"") == from(summary, "\"analysis\""));   // the last object of the summary
+  CHECK(json_string_field(finished, "state_checksum") == json_string_field(summary, "state_checksum"));
+  CHECK(dempack::read_checkpoint(f / "checkpoint.bin").step == stop_step);   // the final state, written last
   // Interrupted at the stop step itself: the rule, tested first, stops it there.
   REQUIRE(run(rule + " --out " + c.string() + " --stop-after-steps " + std::to_string(stop_step)).status == 0);
   CHECK(json_string_field(slurp(c / "summary.json"), "stop_reason") == "unbalanced_force");

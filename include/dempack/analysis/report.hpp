@@ -21,6 +21,7 @@
 #include <string>
 #include <system_error>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <dempack/analysis/analysis_version.hpp>
@@ -32,6 +33,7 @@
 #include <dempack/analysis/rdf.hpp>
 #include <dempack/core/error.hpp>
 #include <dempack/core/json.hpp>
+#include <dempack/io/atomic_file.hpp>
 
 namespace dempack::analysis {
 
@@ -83,18 +85,18 @@ inline std::string csv_number(double v) {
   return buf;
 }
 
+/// A table built in memory and written whole by write(), or not at all: a full disk throws, naming
+/// the file, rather than leaving a table cut short that a study would read as whole.
 class CsvFile {
  public:
-  CsvFile(const std::filesystem::path& path, const std::string& header) : os_(path) {
-    if (!os_) throw std::runtime_error("output file " + path.string() + " cannot be written");
-    os_ << header << '\n';
-  }
+  CsvFile(std::filesystem::path path, const std::string& header) : path_(std::move(path)), text_(header + '\n') {}
   template <class... T>
   void row(const T&... values) {
     bool first = true;
-    ((os_ << (first ? "" : ",") << cell(values), first = false), ...);
-    os_ << '\n';
+    ((text_.append(first ? "" : ",").append(cell(values)), first = false), ...);
+    text_ += '\n';
   }
+  void write() const { io::write_file_atomically(path_, text_, "analysis table"); }
 
  private:
   template <class T>
@@ -102,7 +104,8 @@ class CsvFile {
     if constexpr (std::is_floating_point_v<T>) return csv_number(v);
     else return std::to_string(v);
   }
-  std::ofstream os_;
+  std::filesystem::path path_;
+  std::string text_;
 };
 
 inline json::Value contact_stats_json(const ContactForceSamples& s) {
@@ -123,6 +126,7 @@ inline void write_histogram(const std::filesystem::path& path, const std::vector
         h.total > 0 ? static_cast<double>(h.counts[k]) / (static_cast<double>(h.total) * h.width) : 0.0;
     f.row(h.lo(k), h.hi(k), 0.5 * (h.lo(k) + h.hi(k)) / mean, h.counts[k], density);
   }
+  f.write();
 }
 
 }  // namespace detail
@@ -267,12 +271,14 @@ inline std::vector<std::string> write_tables(const AnalysisResult& a, const Pack
       const std::size_t np = at(c.pairs_only.distribution, z), nw = at(c.with_walls.distribution, z);
       f.row(z, np, static_cast<double>(np) / total, nw, static_cast<double>(nw) / total);
     }
+    f.write();
   }
   {
     const SolidFractionProfile& s = a.porosity.profile;
     auto f = open("solid_fraction_profile.csv", "z_lo_m,z_hi_m,z_mid_m,z_mid_over_d,phi,phi_smoothed");
     for (std::size_t k = 0; k < s.size(); ++k)
       f.row(s.bin_lo(k), s.bin_hi(k), s.bin_mid(k), (s.bin_mid(k) - s.z_floor) / d, s.phi[k], s.phi_smoothed[k]);
+    f.write();
   }
   {
     const RadialDistribution& r = a.rdf;
@@ -281,6 +287,7 @@ inline std::vector<std::string> write_tables(const AnalysisResult& a, const Pack
     for (std::size_t k = 0; k < r.size(); ++k)
       f.row(r.r_lo(k), r.r_hi(k), r.r_mid(k), r.r_mid(k) / d, r.g[k], r.g_ideal[k], r.pairs[k],
             k < c.size() ? c.g[k] : std::numeric_limits<double>::quiet_NaN());
+    f.write();
   }
   if (a.options.write_particles) {
     auto f = open("particles.csv", "id,x_m,y_m,z_m,radius_m,z_pairs,z_walls,net_contact_force_N");
@@ -289,6 +296,7 @@ inline std::vector<std::string> write_tables(const AnalysisResult& a, const Pack
       f.row(p.id[k], p.position[k].x(), p.position[k].y(), p.position[k].z(), p.radius[k],
             a.coordination.pair_contacts[k], a.coordination.wall_contacts[k],
             net ? a.forces.net[k] : std::numeric_limits<double>::quiet_NaN());
+    f.write();
   }
   const std::size_t bins = a.options.force_bins;
   if (a.forces.has_contacts) {
