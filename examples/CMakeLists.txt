@@ -1,6 +1,18 @@
 # The dempack program: one executable, one source file per subcommand.
 file(GLOB DEMPACK_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dempack/*.cpp)
-add_executable(dempack_cli ${DEMPACK_CLI_SOURCES})
+# The build's identity (commit, compiler, flags) for summary.json and `dempack version`, made again
+# at every build: a program relinked during a long study says which code made each result.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" DEMPACK_BUILD_TYPE_UPPER)
+set(DEMPACK_BUILD_DESCRIPTION
+    "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${DEMPACK_BUILD_TYPE_UPPER}}")
+set(DEMPACK_BUILD_ID_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp)
+set(DEMPACK_BUILD_ID_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${DEMPACK_BUILD_ID_SOURCE}
+    "-DDESCRIPTION=${DEMPACK_BUILD_DESCRIPTION}" -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${DEMPACK_BUILD_ID_ARGS})   # so that the file exists at configure time
+add_custom_target(dempack_build_id COMMAND ${CMAKE_COMMAND} ${DEMPACK_BUILD_ID_ARGS} BYPRODUCTS ${DEMPACK_BUILD_ID_SOURCE}
+                  COMMENT "" VERBATIM)
+add_executable(dempack_cli ${DEMPACK_CLI_SOURCES} ${DEMPACK_BUILD_ID_SOURCE})
+add_dependencies(dempack_cli dempack_build_id)
 set_target_properties(dempack_cli PROPERTIES OUTPUT_NAME dempack)
 target_link_libraries(dempack_cli PRIVATE dempack::scenario)   # the core and the TOML scenario reader
 dempack_set_warnings(dempack_cli)

@@ -175,6 +175,7 @@ json::Value time_solver(bench::Bed&& bed, const Material& m, const SimulationCon
   out.set("particle_steps_per_second", n * static_cast<double>(steps) / seconds);
   out.set("seconds", seconds);
   out.set("contact_model", Model::name());
+  out.set("build", build_id());
   out.set("particles", sim.particles().size());
   out.set("steps", steps);
   out.set("dt", config.dt);

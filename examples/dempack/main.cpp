@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     if (command == "bench") return dempack::cli::run_bench(args);
     if (command == "study") return dempack::cli::run_study(args);
     if (command == "version" || command == "--version") {
-      std::cout << dempack::version_string << "\n";
+      std::cout << dempack::version_string << "\nbuild: " << dempack::cli::build_id() << "\n";
       return 0;
     }
     if (command == "help" || command == "--help" || command == "-h") {

@@ -587,6 +587,7 @@ class PackRun {
     json::Value summary{json::Object{}};
     summary.set("scenario", s_.name);
     summary.set("model", Model::name());
+    summary.set("build", build_id());   // of this session's program; a resumed run may have had others
     summary.set("normal_model", s_.model.normal);
     summary.set("cohesion", s_.model.cohesion);
     summary.set("particles", sim_.particles().size());

@@ -333,6 +333,11 @@ TEST_CASE("pack: the output folder has the summary, thermo rows, VTK series and 
   const Result r = run(small_bed + " --out " + d.string());
   REQUIRE_MESSAGE(r.status == 0, r.output);
   const std::string summary = slurp(d / "summary.json");
+  // The program that made it: the commit (or "no git") and the compiler, as `dempack version` says.
+  const std::string build = json_string_field(summary, "build");
+  CHECK(build.find("; ") != std::string::npos);
+  const dempack::test::ProgramRun version = dempack::test::run_dempack("version", {});
+  CHECK(version.out.find("build: " + build) != std::string::npos);
   for (const char* key : {"\"scenario\"", "\"model\"", "\"particles\": 40", "\"steps\"", "\"wall_seconds_this_session\"",
                           "\"stop_reason\"", "\"analysis\"", "\"size_distribution\"", "\"time_step\""})
     CHECK_MESSAGE(summary.find(key) != std::string::npos, key);
