@@ -1,7 +1,7 @@
 #pragma once
 // Replacing a file so that a reader (or a run killed meanwhile) sees the old contents or the new,
 // never a part: the bytes go to "<path>.tmp", are flushed to disk, and the temporary is renamed
-// over `path` (rename is atomic within a file system, POSIX).
+// over `path` (rename is atomic within a file system, POSIX), and the folder flushed after it.
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
@@ -10,6 +10,7 @@
 #include <string_view>
 #include <system_error>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace dempack::io {
@@ -35,6 +36,21 @@ inline std::string atomic_target_name(std::string_view name) {
   return std::string(target);
 }
 
+namespace detail {
+
+/// Flushes the folder entry of `path` to disk: the rename is only durable (through a power loss,
+/// not just a kill) once the folder is. Best effort: some file systems refuse to sync a folder,
+/// and the file's own bytes are on disk already.
+inline void sync_folder_of(const std::filesystem::path& path) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace detail
+
 /// Writes the concatenation of `pieces` to `path` atomically, without joining them in memory (a
 /// checkpoint's state is most of the process's memory). `what` names the file in errors
 /// ("checkpoint", "summary"). `tmp_suffix` names the temporary: a file that two processes may
@@ -57,6 +73,7 @@ inline void write_file_atomically(const std::filesystem::path& path, std::initia
     throw std::runtime_error((ok ? "renaming " : "writing ") + std::string(what) + " " + tmp.string() + " failed" +
                              (ok ? ": " + ec.message() : std::string(" (disk full?)")));
   }
+  detail::sync_folder_of(path);
 }
 
 /// Writes `bytes` to `path` atomically.

@@ -31,6 +31,7 @@
 #include <dempack/core/error.hpp>
 #include <dempack/core/particle_system.hpp>
 #include <dempack/core/vec3.hpp>
+#include <dempack/io/atomic_file.hpp>
 
 namespace dempack {
 
@@ -44,20 +45,14 @@ enum class VtkEncoding { base64, ascii };
 
 namespace detail {
 
-/// Writes `content` to `path` through "<path>.tmp" and a rename (atomic on POSIX file systems).
+/// Writes `content` to `path` atomically (io::write_file_atomically: flushed to disk, renamed, the
+/// folder flushed), an OutputError on failure.
 inline void vtk_write_atomically(const std::filesystem::path& path, std::string_view content) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw OutputError("cannot open " + tmp.string() + " for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) throw OutputError("cannot write " + tmp.string());
+  try {
+    io::write_file_atomically(path, content, "VTK file");
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw OutputError("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
 }
 
 inline void vtk_base64(std::string& out, const unsigned char* data, std::size_t n) {
