@@ -3,7 +3,8 @@
 // particle net contact forces).
 //
 //  - normal-force magnitudes |F_n| over particle-particle contacts, and separately over
-//    particle-wall contacts (with the count of tensile, i.e. cohesion-held, contacts);
+//    particle-wall contacts (with the count of tensile, i.e. cohesion-held, contacts; their
+//    histograms hold the magnitudes, tensile and compressive together);
 //  - magnitudes of the whole contact force |F_ij| (normal + tangential), same split;
 //  - per particle: the magnitude of the net contact force |sum_j F_ij| (no gravity), and the sum
 //    of the magnitudes sum_j |F_ij|.
@@ -11,8 +12,8 @@
 // The paper's Tables 6-7 "magnitude of mean net contact force" has three readings: the per-particle
 // resultant |sum_j F_ij|, the per-contact |F_ij|, or the per-particle sum_j |F_ij|. In a settled bed
 // the resultant balances gravity, so its mean is about m g and grows as r^3 (it would be 1.36e-7 N
-// at r = 75 um and 5.6e-7 N at 120 um, iron). The tables give 1.4 m g at 75 um rising to 4.1 m g at
-// 120 um (x12 over the range, r^5 gives x10.5): about 0.55 m g times the bed depth in diameters, the
+// at r = 75 um and 5.6e-7 N at 120 um, iron). Table 6 (monosized, cohesion) gives 1.4 m g at 75 um
+// rising to 4.1 m g at 120 um (x12 over the range, r^5 gives x10.5; 1.4-4.4 m g over Tables 6-7): about 0.55 m g times the bed depth in diameters, the
 // growth of a contact's load under the weight above it (4500 spheres in a fixed box: depth ~ r^2
 // diameters, times the r^3 weight). So the tables read as a contact-force magnitude, per contact or
 // summed per particle, not as the resultant; all three are reported.

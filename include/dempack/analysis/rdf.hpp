@@ -35,6 +35,10 @@
 // overlaps are about 1e-4 d), so that every centre of a sphere resting on a wall is in it; with
 // several sizes, the layers that only the larger spheres cannot enter stay in D' in part. g over D
 // stays the study's curve, so that the records of a study analysed before D' existed stay comparable.
+//
+// rho counts all N_D centres, the reference one included, so N_D structureless centres read
+// (N_D - 1) / N_D rather than 1: -1e-3 for the 1000 spheres of a --reduced bed, far below the
+// layer factor above. Kept for the same reason.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -142,6 +146,9 @@ inline Box centre_region(const Box& domain, double inset) {
 inline double centre_region_inset(double min_radius) { return 0.99 * min_radius; }
 
 /// The position (bin centre, m) of the largest g within [r_from, r_to]; NaN when no bin has g.
+/// The callers search [0.5 d, 1.5 d], which holds a simple-cubic lattice's second shell at sqrt 2 d,
+/// nearly as high as its first (24.0 against 24.4 in 0.02 d bins): on such a lattice the clipped
+/// g_centres can peak there. Settled random beds peak at contact by far.
 inline double peak_position(const RadialDistribution& rdf, double r_from, double r_to) {
   double best = -1, where = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = 0; k < rdf.size(); ++k) {
