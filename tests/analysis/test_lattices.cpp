@@ -166,12 +166,13 @@ TEST_CASE("simple cubic in a taller box: h_bed is the lattice top and the bed po
   const int layers = 8;
   const analysis::Packing p = test::lattice(Lattice::simple_cubic, 10, a, layers, 2.0 * layers * a);
   const auto por = analysis::porosity(p, 2 * a, 0.05 * a, a);
-  // A window of one diameter straddling the flat top face holds half a layer: exactly half bulk.
-  CHECK(por.bed.height == doctest::Approx(layers * a).epsilon(1e-3));
-  CHECK(por.bed.porosity == doctest::Approx(1 - pi / 6).epsilon(2e-3));
+  // A window of one diameter straddling the flat top face holds half a layer: exactly half bulk,
+  // and the bulk box [2, 6] a whole number of layers (in thinner beds it does not: porosity.hpp).
+  CHECK(por.bed.height == doctest::Approx(layers * a).epsilon(1e-9));
+  CHECK(por.bed.porosity == doctest::Approx(1 - pi / 6).epsilon(1e-9));
   CHECK(por.bed.top_height == doctest::Approx(layers * a).epsilon(1e-12));
   CHECK(por.bed.top_porosity == doctest::Approx(1 - pi / 6).epsilon(1e-12));
-  CHECK(por.bulk.solid_fraction == doctest::Approx(pi / 6).epsilon(2e-3));
+  CHECK(por.bulk.solid_fraction == doctest::Approx(pi / 6).epsilon(1e-9));
   // The profile: exact slab fractions average to the lattice value over whole layers.
   double sum = 0;
   std::size_t bins = 0;

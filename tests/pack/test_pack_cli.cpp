@@ -274,19 +274,20 @@ TEST_CASE("pack: a run killed with SIGKILL resumes from its last checkpoint to t
 
 TEST_CASE("pack: a bed big enough for two threads, interrupted on one and resumed on two, ends in the same bits") {
   // 260 spheres: above the solver's 256, below which it runs on the calling thread alone whatever
-  // --threads says. Strong gravity brings them down within 0.5 ms.
+  // --threads says. A wide box (0.46 mm high) and strong gravity bring them down in 0.21 ms, so that
+  // the run is interrupted (at 0.24 ms) with contacts and their history in the state.
   const std::string bed =
-      "--set particles.count=260 --set box.x=1e-3 --set box.y=1e-3 --set run.gravity=20000 --set run.max_time=0.0006 "
-      "--set output.progress_every_steps=20000 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
+      "--set particles.count=260 --set box.x=2e-3 --set box.y=2e-3 --set run.gravity=20000 --set run.max_time=0.00045 "
+      "--set output.progress_every_steps=40000 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
   const fs::path a = fresh_dir("threads_whole"), b = fresh_dir("threads_split");
   const Result whole = run(bed + " --threads 2 --out " + a.string());
   REQUIRE_MESSAGE(whole.status == 0, whole.output);
   const std::string summary = slurp(a / "summary.json");
   CHECK(summary.find("\"contacts\": 0,") == std::string::npos);   // the bed has contacts at its end
-  REQUIRE(run(bed + " --threads 1 --out " + b.string() + " --stop-after-steps 40000").status == 0);
+  REQUIRE(run(bed + " --threads 1 --out " + b.string() + " --stop-after-steps 24000").status == 0);
   const Result rest = run("--resume " + b.string() + " --threads 2");
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
-  CHECK(rest.output.find("at step 40000") != std::string::npos);
+  CHECK(rest.output.find("at step 24000") != std::string::npos);
   CHECK(json_string_field(slurp(b / "summary.json"), "state_checksum") == json_string_field(summary, "state_checksum"));
   CHECK(progress_rows(slurp(a / "thermo.csv")) == progress_rows(slurp(b / "thermo.csv")));
 }
