@@ -193,35 +193,41 @@ TEST_CASE("the set-up evaluation advances no history: its tangential force is th
   CHECK(f1 == f2);                           // the same bits for any dt: no increment
 }
 
-TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold beyond overlap") {
+namespace {
+
+/// The field of the InputError that building a one-sphere simulation of `Model` with these options
+/// throws ("" if none): the checks of options against the law, before any work.
+template <class Model>
+std::string refused_field(const ContactOptions& options) {
   const Material m = Material::table1_iron();
-  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
   ParticleSystem start;
   start.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), 75e-6, m);
   SimulationConfig config;
   config.dt = 1e-9;
-  config.options.keep_history_until_rebuild = true;
-  CHECK_THROWS_AS(Simulation<HertzJkrModel>({m}, 0, start, box, config), InputError);
-  CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
+  config.options = options;
+  try {
+    Simulation<Model>({m}, 0, start, Box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)}, config);
+  } catch (const InputError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold beyond overlap") {
+  ContactOptions o;
+  o.keep_history_until_rebuild = true;
+  CHECK(refused_field<HertzJkrModel>(o) == "options.keep_history_until_rebuild");
+  CHECK(refused_field<HertzSjkrModel>(o).empty());
 }
 
 TEST_CASE("limitForce is refused with JKR, whose normal force has no damping part to clamp") {
-  const Material m = Material::table1_iron();
-  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
-  ParticleSystem start;
-  start.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), 75e-6, m);
-  SimulationConfig config;
-  config.dt = 1e-9;
-  config.options.limit_force = true;
-  std::string field;
-  try {
-    Simulation<HertzJkrModel>({m}, 0, start, box, config);
-  } catch (const InputError& e) {
-    field = e.field();
-  }
-  CHECK(field == "options.limit_force");
-  CHECK_NOTHROW(Simulation<HertzSjkrModel>({m}, 0, start, box, config));
-  CHECK_NOTHROW(Simulation<HookeModel>({m}, 0, start, box, config));
+  ContactOptions o;
+  o.limit_force = true;
+  CHECK(refused_field<HertzJkrModel>(o) == "options.limit_force");
+  CHECK(refused_field<HertzSjkrModel>(o).empty());
+  CHECK(refused_field<HookeModel>(o).empty());
 }
 
 namespace {
