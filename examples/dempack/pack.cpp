@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -91,6 +92,7 @@ struct PackRequest {
   Scenario scenario;
   fs::path out_dir;
   bool resume = false;
+  std::string checkpoint_scenario;      ///< --resume: the scenario text of the checkpoint read before the lock
   std::uint64_t stop_after_steps = 0;   ///< 0 = off
 };
 
@@ -104,6 +106,7 @@ PackRequest parse_request(const Args& a) {
     req.resume = true;
     req.out_dir = a.text("--resume", "");
     const Checkpoint c = read_checkpoint(req.out_dir / checkpoint_file);
+    req.checkpoint_scenario = c.scenario;
     req.scenario = Scenario::parse_toml(c.scenario, (req.out_dir / checkpoint_file).string(), Scenario::paper());
     req.scenario.output.out_dir = req.out_dir.string();
   } else {
@@ -327,8 +330,11 @@ void append_row(const fs::path& file, const std::string& row) {
 template <class Model>
 class PackRun {
  public:
-  PackRun(const PackRequest& req, Insertion start, const TimeStepReport& ts, const SizeReport& sizes)
+  /// `checkpoint`: for a resume, the one read under the folder's lock (its state is read once).
+  PackRun(const PackRequest& req, Insertion start, const TimeStepReport& ts, const SizeReport& sizes,
+          std::optional<Checkpoint> checkpoint)
       : req_(req),
+        checkpoint_(std::move(checkpoint)),
         s_(req.scenario),
         dir_(req.out_dir),
         ts_(ts),
@@ -385,7 +391,8 @@ class PackRun {
   }
 
   void resume() {
-    Checkpoint c = read_checkpoint(dir_ / checkpoint_file, Model::name());
+    Checkpoint c = checkpoint_ ? std::move(*checkpoint_) : read_checkpoint(dir_ / checkpoint_file, Model::name());
+    checkpoint_.reset();
     {
       std::istringstream is(std::move(c.payload));   // freed once the state is read
       sim_.read_state(is);
@@ -642,6 +649,7 @@ class PackRun {
   }
 
   const PackRequest& req_;
+  std::optional<Checkpoint> checkpoint_;
   const Scenario& s_;
   fs::path dir_;
   TimeStepReport ts_;
@@ -714,9 +722,16 @@ int run_pack(const std::vector<std::string>& argv) {
     std::cout << (req.out_dir / "summary.json").string() << "\n";
     return 0;
   }
+  // Read once, under the lock: the scenario was taken from a read before it, which another process
+  // could have replaced since (a run it made in the folder meanwhile).
+  std::optional<Checkpoint> checkpoint;
   if (req.resume) {
     try {
-      const Checkpoint c = read_checkpoint(req.out_dir / checkpoint_file);
+      checkpoint = read_checkpoint(req.out_dir / checkpoint_file);
+      const Checkpoint& c = *checkpoint;
+      if (c.scenario != req.checkpoint_scenario)
+        throw CheckpointError("checkpoint.bin changed while this resume started (another process wrote it): "
+                              "start the resume again");
       std::visit([&](auto tag) {
         using M = typename decltype(tag)::type;
         if (c.model_name != M::name())
@@ -735,7 +750,7 @@ int run_pack(const std::vector<std::string>& argv) {
   const int status = std::visit(
       [&](auto tag) {
         using M = typename decltype(tag)::type;
-        PackRun<M> run(req, std::move(start), ts, sizes);
+        PackRun<M> run(req, std::move(start), ts, sizes, std::move(checkpoint));
         return run.run();
       },
       model);
