@@ -391,7 +391,7 @@ class PackRun {
   }
 
   void resume() {
-    Checkpoint c = checkpoint_ ? std::move(*checkpoint_) : read_checkpoint(dir_ / checkpoint_file, Model::name());
+    Checkpoint c = std::move(checkpoint_.value());   // read under the lock, its model checked (run_pack)
     checkpoint_.reset();
     {
       std::istringstream is(std::move(c.payload));   // freed once the state is read

@@ -191,6 +191,8 @@ Study build_study(const Args& a) {
   if (a.has("--quick") && a.has("--reduced")) throw InputError("--quick", "--reduced", "choose one of them");
   if (a.has("--quick")) study.make_quick();
   if (a.has("--reduced")) study.make_reduced();
+  // For checking each --set as it is read (built only when there is one).
+  const Scenario base = a.has("--set") ? study.base_scenario() : Scenario{};
   for (const std::string& s : a.all("--set")) {
     // The axes are applied after --set: an override of a key that an axis sets would be silently
     // undone in the runs of that axis value.
@@ -201,7 +203,7 @@ Study build_study(const Args& a) {
         throw InputError("--set", s, "sets the key of axis '" + axis.name + "', which each run sets itself; use --only " +
                                          axis.name + "=<label> to choose its values");
     // A malformed or unknown --set is named by the flag here, before the study's list holds it.
-    Scenario probe = study.base_scenario();
+    Scenario probe = base;
     probe.apply_override(s);
     study.set.push_back(s);
   }

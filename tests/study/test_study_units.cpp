@@ -75,19 +75,19 @@ TEST_CASE("estimate: replicates that agree exactly are tied, with no interval an
   // Two coordination numbers of 1000-sphere beds that repeat (Z moves in steps of 2/N), and three
   // RDF peaks in the same bin whose mean rounds (a spread of 1.3e-16, from results.csv).
   const auto z = dempack::study::estimate({4.76, 4.76});
-  CHECK(z.tied);
+  CHECK(z.tied());
   CHECK(z.std_dev == 0);
   CHECK(std::isnan(z.half_width));
   CHECK(std::isnan(dempack::study::detail::diff_over_ci(z, 5.12)));
   const auto peak = dempack::study::estimate({1.01, 1.01, 1.0100000000000002});
-  CHECK(peak.tied);
+  CHECK(peak.tied());
   CHECK(std::isnan(peak.half_width));
   CHECK(peak.mean == doctest::Approx(1.01));
   const auto spread = dempack::study::estimate({4.4, 4.5, 4.6});
-  CHECK_FALSE(spread.tied);
+  CHECK_FALSE(spread.tied());
   CHECK(dempack::study::detail::diff_over_ci(spread, 4.0) ==
         doctest::Approx(0.5 / (4.302652730 * 0.1 / std::sqrt(3.0))));   // (mean - paper) / half-width
-  CHECK_FALSE(dempack::study::estimate({0.5}).tied);   // one run: no interval, but nothing tied
+  CHECK_FALSE(dempack::study::estimate({0.5}).tied());   // one run: no interval, but nothing tied
   using dempack::study::detail::md_cell;
   CHECK(md_cell(z, 5.12, 3, 3) == "4.76 (n = 2/3) (2 seeds tied: no CI) (paper 5.12)");
 }

@@ -446,7 +446,7 @@ inline std::string md_cell(const Estimate& e, double paper, int digits, std::siz
   if (!std::isnan(e.half_width)) s += " ± " + short_num(e.half_width, 2);
   if (e.count > 0 && e.count < replicates)
     s += " (n = " + std::to_string(e.count) + "/" + std::to_string(replicates) + ")";
-  if (e.tied) s += " (" + std::to_string(e.count) + " seeds tied: no CI)";
+  if (e.tied()) s += " (" + std::to_string(e.count) + " seeds tied: no CI)";
   if (!std::isnan(paper)) {
     s += " (paper " + short_num(paper, digits);
     if (const double d = diff_over_ci(e, paper); !std::isnan(d)) s += "; " + ci_units(d) + " CI";

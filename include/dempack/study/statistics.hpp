@@ -33,8 +33,9 @@ struct Estimate {
   double mean = NAN;
   double std_dev = NAN;      ///< sample standard deviation (K - 1 in the denominator)
   double half_width = NAN;   ///< t_{0.975, K-1} s / sqrt(K)
-  bool tied = false;         ///< two or more values, all equal: no estimate of their spread
 
+  /// Two or more values, all equal: no estimate of their spread, so no interval.
+  bool tied() const { return count >= 2 && std_dev == 0; }
   double low() const { return mean - half_width; }
   double high() const { return mean + half_width; }
 };
@@ -59,7 +60,6 @@ inline Estimate estimate(const std::vector<double>& values) {
   // runs do not have, so there is none, as for one run.
   if (e.std_dev <= 1e-12 * std::abs(e.mean)) {
     e.std_dev = 0;
-    e.tied = true;
     return e;
   }
   e.half_width = student_t_975(e.count - 1) * e.std_dev / std::sqrt(static_cast<double>(e.count));
