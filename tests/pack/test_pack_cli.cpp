@@ -266,9 +266,12 @@ TEST_CASE("pack: a run killed with SIGKILL resumes from its last checkpoint to t
     WARN_MESSAGE(false, "the run finished before it could be killed; the kill path was not exercised");
     return;
   }
+  const std::uint64_t left_at = dempack::read_checkpoint(b / "checkpoint.bin").step;
+  CHECK(left_at >= step);
   const Result rest = run("--resume " + b.string());
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
-  CHECK(rest.output.find("resumed " + b.string() + " at step " + std::to_string(step)) != std::string::npos);
+  // From the checkpoint the kill left: the one seen above, or a later one written before the kill.
+  CHECK(rest.output.find("resumed " + b.string() + " at step " + std::to_string(left_at)) != std::string::npos);
   CHECK(json_string_field(slurp(b / "summary.json"), "state_checksum") == reference);
 }
 
