@@ -13,6 +13,11 @@ add_custom_target(dempack_build_id COMMAND ${CMAKE_COMMAND} ${DEMPACK_BUILD_ID_A
                   COMMENT "" VERBATIM)
 add_executable(dempack_cli ${DEMPACK_CLI_SOURCES} ${DEMPACK_BUILD_ID_SOURCE})
 add_dependencies(dempack_cli dempack_build_id)
+# pack, bench and collide each instantiate the solver for every row of the model table. Compiled
+# as one translation unit they instantiate and optimise it once, not three times: 160 s of
+# compiling instead of 320 s under the sanitizers (2026-12-21), which CI pays on top of release.
+set_source_files_properties(dempack/pack.cpp dempack/bench.cpp dempack/collide.cpp PROPERTIES UNITY_GROUP solver_commands)
+set_target_properties(dempack_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 set_target_properties(dempack_cli PROPERTIES OUTPUT_NAME dempack)
 target_link_libraries(dempack_cli PRIVATE dempack::scenario)   # the core and the TOML scenario reader
 dempack_set_warnings(dempack_cli)

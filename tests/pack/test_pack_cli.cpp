@@ -70,14 +70,15 @@ const std::string small_bed =
     "--set run.max_time=0.0016 --set output.progress_every_steps=40000 --set output.snapshot_every_steps=80000 "
     "--set model.cohesion=sjkr+vdw";
 
-/// The thermo.csv rows at multiples of 40000 steps, without the wall-clock columns.
-std::vector<std::string> progress_rows(const std::string& csv) {
+/// The thermo.csv rows at multiples of `every` steps (the progress interval), without the
+/// wall-clock columns.
+std::vector<std::string> progress_rows(const std::string& csv, std::uint64_t every = 40000) {
   std::vector<std::string> rows;
   std::istringstream is(csv);
   std::string line;
   std::getline(is, line);   // header
   while (std::getline(is, line)) {
-    if (std::stoull(line.substr(0, line.find(','))) % 40000 != 0) continue;
+    if (std::stoull(line.substr(0, line.find(','))) % every != 0) continue;
     std::size_t at = 0;
     for (int k = 0; k < 7; ++k) at = line.find(',', at) + 1;
     rows.push_back(line.substr(0, at));
@@ -278,21 +279,25 @@ TEST_CASE("pack: a run killed with SIGKILL resumes from its last checkpoint to t
 TEST_CASE("pack: a bed big enough for two threads, interrupted on one and resumed on two, ends in the same bits") {
   // 260 spheres: above the solver's 256, below which it runs on the calling thread alone whatever
   // --threads says. A wide box (0.46 mm high) and strong gravity bring them down in 0.21 ms, so that
-  // the run is interrupted (at 0.24 ms) with contacts and their history in the state.
+  // the run is interrupted (at 0.24 ms) with contacts and their history in the state. Softened as
+  // --quick is (Young's modulus / 400, dt = 2e-7 s): 2250 steps, not 45000.
   const std::string bed =
       "--set particles.count=260 --set box.x=2e-3 --set box.y=2e-3 --set run.gravity=20000 --set run.max_time=0.00045 "
-      "--set output.progress_every_steps=40000 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
+      "--set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7 "
+      "--set output.progress_every_steps=200 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
   const fs::path a = fresh_dir("threads_whole"), b = fresh_dir("threads_split");
   const Result whole = run(bed + " --threads 2 --out " + a.string());
   REQUIRE_MESSAGE(whole.status == 0, whole.output);
   const std::string summary = slurp(a / "summary.json");
   CHECK(summary.find("\"contacts\": 0,") == std::string::npos);   // the bed has contacts at its end
-  REQUIRE(run(bed + " --threads 1 --out " + b.string() + " --stop-after-steps 24000").status == 0);
+  REQUIRE(run(bed + " --threads 1 --out " + b.string() + " --stop-after-steps 1200").status == 0);
   const Result rest = run("--resume " + b.string() + " --threads 2");
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
-  CHECK(rest.output.find("at step 24000") != std::string::npos);
+  CHECK(rest.output.find("at step 1200") != std::string::npos);
   CHECK(json_string_field(slurp(b / "summary.json"), "state_checksum") == json_string_field(summary, "state_checksum"));
-  CHECK(progress_rows(slurp(a / "thermo.csv")) == progress_rows(slurp(b / "thermo.csv")));
+  const auto rows = progress_rows(slurp(a / "thermo.csv"), 200);
+  CHECK(rows.size() == 12);   // steps 0, 200, ..., 2200
+  CHECK(rows == progress_rows(slurp(b / "thermo.csv"), 200));
 }
 
 TEST_CASE("pack: damaged checkpoints and checkpoints of another model are refused") {
@@ -378,11 +383,15 @@ TEST_CASE("pack: a run interrupted at a step where the stop rule holds stops the
 }
 
 TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run stops at the same step") {
-  // Checked every 10000 steps, twice in a row below 5%: the 40-sphere bed settles in about 2 ms.
+  // Checked every 500 steps, twice in a row below 5%: the 40-sphere bed settles in about 2 ms.
+  // Softened (Young's modulus / 400, dt = 2e-7 s, as --quick): 10000 steps, not 200000, for five
+  // runs that check when and how a run stops, not the contact law.
+  const std::uint64_t every = 500;
   const std::string rule = small_bed +
-                           " --set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set run.stop_kinetic_energy_ratio=0 --set "
-                           "run.stop_check_every_steps=10000 --set run.stop_consecutive_checks=2 --set "
-                           "output.structure_every_steps=20000";
+                           " --set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7 "
+                           "--set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set run.stop_kinetic_energy_ratio=0 --set "
+                           "run.stop_check_every_steps=" + std::to_string(every) + " --set run.stop_consecutive_checks=2 --set "
+                           "output.structure_every_steps=1000";
   const fs::path a = fresh_dir("ufr_whole"), b = fresh_dir("ufr_split"), c = fresh_dir("ufr_at_stop");
   const Result whole = run(rule + " --out " + a.string());
   REQUIRE_MESSAGE(whole.status == 0, whole.output);
@@ -390,8 +399,8 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
   CHECK(json_string_field(summary, "stop_reason") == "unbalanced_force");
   const dempack::Checkpoint final_state = dempack::read_checkpoint(a / "checkpoint.bin");
   const std::uint64_t stop_step = final_state.step;
-  CHECK(stop_step < 400000);
-  CHECK(stop_step % 10000 == 0);
+  CHECK(stop_step < 20000);
+  CHECK(stop_step % every == 0);
   CHECK(final_state.equilibrium_streak == 2);
   const std::string structure = slurp(a / "structure.csv");
   CHECK(structure.rfind("step,time_s,mean_speed_m_s,kinetic_energy_J,kinetic_energy_ratio,unbalanced_force_ratio", 0) == 0);
@@ -399,7 +408,7 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
 
   // Interrupted one check before the stop (one of the two checks counted) and resumed; a row cut
   // short at the end of thermo.csv (a full disk) is dropped, not kept.
-  REQUIRE(run(rule + " --out " + b.string() + " --stop-after-steps " + std::to_string(stop_step - 10000)).status == 0);
+  REQUIRE(run(rule + " --out " + b.string() + " --stop-after-steps " + std::to_string(stop_step - every)).status == 0);
   CHECK(dempack::read_checkpoint(b / "checkpoint.bin").equilibrium_streak == 1);
   std::ofstream(b / "thermo.csv", std::ios::app) << "10,0.0001\n";
   REQUIRE(run("--resume " + b.string()).status == 0);
@@ -425,18 +434,18 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
   std::snprintf(last_snapshot, sizeof last_snapshot, "particles_%012llu.vtp", static_cast<unsigned long long>(stop_step));
   CHECK(slurp(k / last_snapshot) == slurp(a / last_snapshot));
   // Killed while finishing, every final file written but the summary (a fault the program injects
-  // for tests), in a run that checkpoints every 10000 steps, the stopping step's multiple: no
+  // for tests), in a run that checkpoints every 500 steps, the stopping step's multiple: no
   // checkpoint of that step exists yet (it comes after the summary), so the resumed run starts from
   // the one before and steps to the stop again. Every final file then holds the stopping step's own
   // forces, not those of an evaluation after read_state.
   const fs::path f = fresh_dir("ufr_killed_finishing");
   ::setenv("DEMPACK_TEST_KILL_BEFORE_SUMMARY", "1", 1);
-  const Result killed = run(rule + " --set output.checkpoint_every_steps=10000 --out " + f.string());
+  const Result killed = run(rule + " --set output.checkpoint_every_steps=" + std::to_string(every) + " --out " + f.string());
   ::unsetenv("DEMPACK_TEST_KILL_BEFORE_SUMMARY");
   CHECK(killed.status != 0);
   REQUIRE_FALSE(fs::exists(f / "summary.json"));
   REQUIRE(fs::exists(f / "rdf.csv"));   // the final tables were written
-  const std::uint64_t before = stop_step - 10000;
+  const std::uint64_t before = stop_step - every;
   CHECK(dempack::read_checkpoint(f / "checkpoint.bin").step == before);
   std::ofstream(f / "force_distribution_pair.csv") << "f_lo_N,f_hi";   // as if cut short by the kill
   const Result finishing = run("--resume " + f.string());

@@ -9,7 +9,6 @@
 
 #include <bit>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,16 +21,14 @@
 
 #include "solver/beds.hpp"
 #include "solver/user_laws.hpp"
+#include "support/same_bits.hpp"
 
 using namespace dempack;
+using dempack::test::same_bits;
 using dempack::test::TestRng;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool same_bits(const Vec3& a, const Vec3& b) {
-  return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
-}
 /// Same bits of every state (a law without state has none to compare).
 template <class History>
 bool same_history(const History& a, const History& b) {

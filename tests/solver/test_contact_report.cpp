@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <sstream>
 #include <string_view>
 #include <tuple>
@@ -19,6 +18,7 @@
 
 #include "solver/beds.hpp"
 #include "solver/user_laws.hpp"
+#include "support/same_bits.hpp"
 #include "support/thread_count.hpp"
 
 using namespace dempack;
@@ -26,10 +26,6 @@ using namespace dempack::test;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool same_bits(const Vec3& a, const Vec3& b) {
-  return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
-}
 
 /// One reported contact, keyed by ids (j: the partner's id, or -1 - w for wall w).
 struct Reported {

@@ -27,11 +27,15 @@ using dempack::test::run_dempack;
 
 namespace {
 
-/// 2 models x 2 cohesion conditions x 2 replicates of a 40-sphere bed that lands in 1.2 ms.
+/// 2 models x 2 cohesion conditions x 2 replicates of a 40-sphere bed that lands in 1.2 ms. Softened
+/// as --quick is (Young's modulus / 400, so that dt = 2e-7 s is stable): 8000 steps a run, not
+/// 160000. These tests check how a study runs, resumes and reports, not the physics, and under the
+/// sanitizers the stiff bed cost CI minutes.
 const char* tiny_study = R"(name = "tiny"
 base = "default"
 set = ["particles.count=40", "box.x=0.6e-3", "box.y=0.6e-3", "run.gravity=2000", "run.max_time=0.0016",
-       "output.snapshot_every_steps=0", "output.progress_every_steps=40000"]
+       "material.young_modulus=5e8", "wall_material.young_modulus=5e8", "run.dt=2e-7",
+       "output.snapshot_every_steps=0", "output.progress_every_steps=2000"]
 replicates = 2
 
 [[axis]]
@@ -390,16 +394,17 @@ TEST_CASE("study: 3 shards and a merge give the report of the study run in one g
 TEST_CASE("study: interrupted and started again, it finishes with the same bits") {
   const std::string file = write_tiny("tiny_study_int");
   for (const char* d : {"tiny_int", "tiny_ref"}) fs::remove_all(d);
-  // The Hertz half of the tiny study, one run at a time, each 2.5 times longer: several seconds in
-  // all, so that a SIGINT after one second lands while a run is going. Under the sanitizers the
-  // program is some ten times slower, and the study's own length is enough.
+  // The Hertz half of the tiny study, one run at a time, at dt = 1e-8 s and 2.5 times longer
+  // (400000 steps a run): several seconds in all, so that a SIGINT after one second lands while a
+  // run is going. Under the sanitizers the program is some ten times slower: 40000 steps a run are
+  // enough.
 #if defined(__SANITIZE_ADDRESS__)
-  const char* max_time = "run.max_time=0.0016";
+  const char* max_time = "run.max_time=0.0004";
 #else
   const char* max_time = "run.max_time=0.004";
 #endif
-  const std::vector<std::string> args = {file, "--only", "model=hertz", "--set", max_time, "--jobs", "1",
-                                         "--threads", "1", "--no-plots", "--out"};
+  const std::vector<std::string> args = {file,   "--only", "model=hertz", "--set",      max_time, "--set", "run.dt=1e-8",
+                                         "--jobs", "1",      "--threads",   "1", "--no-plots", "--out"};
   auto with_out = [&](const std::string& out) {
     auto a = args;
     a.push_back(out);
@@ -454,8 +459,9 @@ TEST_CASE("study: a base scenario file relative to the study file is found again
   std::ofstream("rel_study/base.toml") << "[particles]\ncount = 40\n[box]\nx = 0.6e-3\ny = 0.6e-3\n";
   std::ofstream("rel_study/study.toml")
       << "name = \"rel\"\nbase = \"base.toml\"\n"
-         "set = [\"run.gravity=2000\", \"run.max_time=0.0016\", \"output.snapshot_every_steps=0\", "
-         "\"output.progress_every_steps=40000\"]\n"
+         "set = [\"run.gravity=2000\", \"run.max_time=0.0016\", \"material.young_modulus=5e8\", "
+         "\"wall_material.young_modulus=5e8\", \"run.dt=2e-7\", \"output.snapshot_every_steps=0\", "
+         "\"output.progress_every_steps=2000\"]\n"
          "[[axis]]\nname = \"model\"\nkey = \"model.normal\"\nvalues = [\"hertz\", \"hooke\"]\n";
   for (int i = 1; i <= 2; ++i) {
     const auto s = run_dempack("study", {"rel_study/study.toml", "--shard", std::to_string(i) + "/2", "--out",
