@@ -206,31 +206,36 @@ TEST_CASE("pack: --preset paper and a scenario file stop at the settled-bed rule
 
 TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an uninterrupted one") {
   const fs::path a = fresh_dir("whole"), b = fresh_dir("split");
-  const Result whole = run(small_bed + " --out " + a.string());
+  // The small bed softened as --quick is (Young's modulus / 400, dt = 2e-7 s): 8000 steps instead
+  // of 160000, with progress rows and snapshots at the same times as the small bed's.
+  const std::string bed = small_bed +
+                          " --set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7 "
+                          "--set output.progress_every_steps=2000 --set output.snapshot_every_steps=4000";
+  const Result whole = run(bed + " --out " + a.string());
   REQUIRE_MESSAGE(whole.status == 0, whole.output);
   const std::string reference = json_string_field(slurp(a / "summary.json"), "state_checksum");
   REQUIRE(reference.size() == 16);
 
-  const Result first = run(small_bed + " --out " + b.string() + " --stop-after-steps 130000");
+  const Result first = run(bed + " --out " + b.string() + " --stop-after-steps 6500");
   REQUIRE_MESSAGE(first.status == 0, first.output);
   CHECK(json_string_field(slurp(b / "summary.json"), "stop_reason") == "signal");
-  CHECK(dempack::read_checkpoint(b / "checkpoint.bin").step == 130000);
+  CHECK(dempack::read_checkpoint(b / "checkpoint.bin").step == 6500);
   // A new run into a folder with an unfinished run is refused.
-  const Result again = run(small_bed + " --out " + b.string());
+  const Result again = run(bed + " --out " + b.string());
   CHECK(again.status == 2);
   CHECK(again.output.find("--resume") != std::string::npos);
 
   const Result rest = run("--resume " + b.string());
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
   // From the checkpoint, not from the start (which would give the same bits too).
-  CHECK(rest.output.find("resumed " + b.string() + " at step 130000") != std::string::npos);
+  CHECK(rest.output.find("resumed " + b.string() + " at step 6500") != std::string::npos);
   const std::string summary = slurp(b / "summary.json");
   CHECK(json_string_field(summary, "state_checksum") == reference);
   CHECK(json_string_field(summary, "stop_reason") == "time_cap");
-  // thermo.csv: the rows at the fixed progress steps (every 40000) are the same, once each, in both
+  // thermo.csv: the rows at the fixed progress steps (every 2000) are the same, once each, in both
   // runs (rows the 10 s wall-clock timer adds are not compared); wall-clock columns are left out.
-  CHECK(progress_rows(slurp(a / "thermo.csv")) == progress_rows(slurp(b / "thermo.csv")));
-  CHECK(progress_rows(slurp(a / "thermo.csv")).size() == 5);   // steps 0, 40000, ..., 160000
+  CHECK(progress_rows(slurp(a / "thermo.csv"), 2000) == progress_rows(slurp(b / "thermo.csv"), 2000));
+  CHECK(progress_rows(slurp(a / "thermo.csv"), 2000).size() == 5);   // steps 0, 2000, ..., 8000
 }
 
 TEST_CASE("pack: a run killed with SIGKILL resumes from its last checkpoint to the same bits") {
