@@ -70,6 +70,10 @@ const std::string small_bed =
     "--set run.max_time=0.0016 --set output.progress_every_steps=40000 --set output.snapshot_every_steps=80000 "
     "--set model.cohesion=sjkr+vdw";
 
+/// Softens a bed as --quick does (Young's modulus / 400, so that dt = 2e-7 s is stable): 20 times
+/// fewer steps, for tests of how a run stops and resumes rather than of the contact law.
+const std::string softened = " --set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7";
+
 /// The thermo.csv rows at multiples of `every` steps (the progress interval), without the
 /// wall-clock columns.
 std::vector<std::string> progress_rows(const std::string& csv, std::uint64_t every = 40000) {
@@ -208,9 +212,8 @@ TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an unint
   const fs::path a = fresh_dir("whole"), b = fresh_dir("split");
   // The small bed softened as --quick is (Young's modulus / 400, dt = 2e-7 s): 8000 steps instead
   // of 160000, with progress rows and snapshots at the same times as the small bed's.
-  const std::string bed = small_bed +
-                          " --set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7 "
-                          "--set output.progress_every_steps=2000 --set output.snapshot_every_steps=4000";
+  const std::string bed =
+      small_bed + softened + " --set output.progress_every_steps=2000 --set output.snapshot_every_steps=4000";
   const Result whole = run(bed + " --out " + a.string());
   REQUIRE_MESSAGE(whole.status == 0, whole.output);
   const std::string reference = json_string_field(slurp(a / "summary.json"), "state_checksum");
@@ -287,9 +290,8 @@ TEST_CASE("pack: a bed big enough for two threads, interrupted on one and resume
   // the run is interrupted (at 0.24 ms) with contacts and their history in the state. Softened as
   // --quick is (Young's modulus / 400, dt = 2e-7 s): 2250 steps, not 45000.
   const std::string bed =
-      "--set particles.count=260 --set box.x=2e-3 --set box.y=2e-3 --set run.gravity=20000 --set run.max_time=0.00045 "
-      "--set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7 "
-      "--set output.progress_every_steps=200 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
+      "--set particles.count=260 --set box.x=2e-3 --set box.y=2e-3 --set run.gravity=20000 --set run.max_time=0.00045" +
+      softened + " --set output.progress_every_steps=200 --set output.snapshot_every_steps=0 --set model.cohesion=sjkr+vdw";
   const fs::path a = fresh_dir("threads_whole"), b = fresh_dir("threads_split");
   const Result whole = run(bed + " --threads 2 --out " + a.string());
   REQUIRE_MESSAGE(whole.status == 0, whole.output);
@@ -392,9 +394,8 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
   // Softened (Young's modulus / 400, dt = 2e-7 s, as --quick): 10000 steps, not 200000, for five
   // runs that check when and how a run stops, not the contact law.
   const std::uint64_t every = 500;
-  const std::string rule = small_bed +
-                           " --set material.young_modulus=5e8 --set wall_material.young_modulus=5e8 --set run.dt=2e-7 "
-                           "--set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set run.stop_kinetic_energy_ratio=0 --set "
+  const std::string rule = small_bed + softened +
+                           " --set run.max_time=0.004 --set run.stop_unbalanced_force=0.05 --set run.stop_kinetic_energy_ratio=0 --set "
                            "run.stop_check_every_steps=" + std::to_string(every) + " --set run.stop_consecutive_checks=2 --set "
                            "output.structure_every_steps=1000";
   const fs::path a = fresh_dir("ufr_whole"), b = fresh_dir("ufr_split"), c = fresh_dir("ufr_at_stop");
