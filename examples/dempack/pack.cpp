@@ -66,6 +66,8 @@ extern "C" void on_signal(int s) { g_signal = s; }
 constexpr std::uint64_t stop_check_interval = 100;
 
 constexpr const char* checkpoint_file = "checkpoint.bin";
+/// A run's build where its checkpoint does not say (written before checkpoint format 3).
+constexpr const char* unknown_build = "unknown (a dempack before checkpoint format 3)";
 
 void pack_help() {
   std::cout <<
@@ -403,12 +405,27 @@ class PackRun {
     min_mean_speed_ = c.lowest_mean_speed;
     streak_ = c.equilibrium_streak;
     earlier_wall_seconds_ = c.wall_seconds;
+    note_builds(std::move(c.builds));
     truncate_rows(dir_ / "thermo.csv", c.step, thermo_header);
     if (s_.output.structure_every_steps) truncate_rows(dir_ / "structure.csv", c.step, structure_header);
     pvd_ = PvdCollection::load(dir_ / "particles.pvd");
     pvd_.drop_after(sim_.time());
     std::cerr << "dempack pack: resumed " << dir_.string() << " at step " << c.step << " (t = " << sim_.time()
               << " s)\n";
+  }
+
+  /// The programs before this one (from the checkpoint), then this one unless it was the last.
+  /// A resume by another build continues the run, as a user rebuilding mid-study expects, but says
+  /// so: it is bitwise the uninterrupted run only if the two builds compute the same.
+  void note_builds(std::vector<std::string> earlier) {
+    builds_ = std::move(earlier);
+    if (builds_.empty()) builds_.push_back(unknown_build);   // a checkpoint of format 1 or 2
+    const std::string self = build_id();
+    if (builds_.back() == self) return;
+    std::cerr << "dempack pack: note: the checkpoint was written by build " << builds_.back() << "; this is build "
+              << self << ": the resumed run is bitwise the uninterrupted one only if the two compute the same "
+                 "(summary.json lists both under \"builds\")\n";
+    builds_.push_back(self);
   }
 
   std::uint64_t next_multiple(std::uint64_t step, std::uint64_t every) const {
@@ -561,6 +578,7 @@ class PackRun {
     c.step = sim_.step_count();
     c.lowest_mean_speed = min_mean_speed_;
     c.equilibrium_streak = streak_;
+    c.builds = builds_;
     c.wall_seconds = earlier_wall_seconds_ + std::chrono::duration<double>(Clock::now() - started_).count();
     std::ostringstream os;
     sim_.write_state(os);
@@ -594,7 +612,10 @@ class PackRun {
     json::Value summary{json::Object{}};
     summary.set("scenario", s_.name);
     summary.set("model", Model::name());
-    summary.set("build", build_id());   // of this session's program; a resumed run may have had others
+    summary.set("build", build_id());   // of this session's program; a resumed run may have had others:
+    json::Array builds;                  // every program that ran it, oldest first
+    for (const std::string& b : builds_) builds.push_back(b);
+    summary.set("builds", std::move(builds));
     summary.set("normal_model", s_.model.normal);
     summary.set("cohesion", s_.model.cohesion);
     summary.set("particles", sim_.particles().size());
@@ -665,6 +686,7 @@ class PackRun {
   double min_mean_speed_ = INFINITY;
   std::uint64_t streak_ = 0;            ///< consecutive equilibrium checks passed
   double earlier_wall_seconds_ = 0;   ///< wall time of the sessions before a resume
+  std::vector<std::string> builds_{build_id()};   ///< the programs that ran this run (Checkpoint::builds)
   MotionStats final_stats_;
 };
 

@@ -24,6 +24,27 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 template <class T>
+void put(std::string& bytes, T v) {
+  bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+void put_string(std::string& bytes, const std::string& s) {
+  put(bytes, static_cast<std::uint32_t>(s.size()));
+  bytes += s;
+}
+
+/// The magic, then the file's FNV-1a of `rest`, then `rest`: a checkpoint of any layout, sealed.
+std::string sealed(const std::string& rest) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : rest) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  std::string bytes = "DEMPACK-CKPT\n";
+  put(bytes, h);
+  return bytes + rest;
+}
+
+template <class T>
 T at(const std::string& bytes, std::size_t offset) {
   T v;
   std::memcpy(&v, bytes.data() + offset, sizeof v);
@@ -40,6 +61,7 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
   c.lowest_mean_speed = 2.5e-7;
   c.wall_seconds = 42.25;
   c.equilibrium_streak = 2;
+  c.builds = {"1234abc; GNU 12.2.0", "5678def (modified); GNU 12.2.0"};
   c.payload = std::string("state\0bytes", 11) + std::string(100000, 'x');
   const std::filesystem::path file = "checkpoint_layout.bin";
   write_checkpoint(file, c);
@@ -66,9 +88,17 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
   CHECK(at<double>(bytes, o + 8) == c.lowest_mean_speed);
   CHECK(at<double>(bytes, o + 16) == c.wall_seconds);
   CHECK(at<std::uint64_t>(bytes, o + 24) == c.equilibrium_streak);
-  CHECK(at<std::uint64_t>(bytes, o + 32) == c.payload.size());
-  CHECK(bytes.size() == o + 40 + c.payload.size());
-  CHECK(bytes.compare(o + 40, c.payload.size(), c.payload) == 0);
+  o += 32;
+  REQUIRE(at<std::uint32_t>(bytes, o) == c.builds.size());
+  o += 4;
+  for (const std::string& s : c.builds) {
+    REQUIRE(at<std::uint32_t>(bytes, o) == s.size());
+    CHECK(bytes.compare(o + 4, s.size(), s) == 0);
+    o += 4 + s.size();
+  }
+  CHECK(at<std::uint64_t>(bytes, o) == c.payload.size());
+  CHECK(bytes.size() == o + 8 + c.payload.size());
+  CHECK(bytes.compare(o + 8, c.payload.size(), c.payload) == 0);
 
   const Checkpoint back = read_checkpoint(file, c.model_name);
   CHECK(back.dempack_version == version_string);
@@ -78,6 +108,7 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
   CHECK(back.lowest_mean_speed == c.lowest_mean_speed);
   CHECK(back.wall_seconds == c.wall_seconds);
   CHECK(back.equilibrium_streak == c.equilibrium_streak);
+  CHECK(back.builds == c.builds);
   CHECK(back.payload == c.payload);
   CHECK(!std::filesystem::exists("checkpoint_layout.bin.tmp"));
 
@@ -100,5 +131,40 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
   std::memcpy(resealed.data() + 13, &h2, sizeof h2);
   std::ofstream(file, std::ios::binary) << resealed;
   CHECK_THROWS_WITH_AS(read_checkpoint(file), doctest::Contains("truncated"), CheckpointError);
+  std::filesystem::remove(file);
+}
+
+TEST_CASE("a checkpoint of format 2 (before the builds were recorded) still reads, with no builds") {
+  // Format 2's layout by hand: the fields up to the equilibrium count, then the payload.
+  std::string rest;
+  put(rest, std::uint32_t{2});
+  put_string(rest, version_string);
+  put_string(rest, "hooke/history/sjkr/cdt");
+  put_string(rest, "name = \"old\"\n");
+  put(rest, std::uint64_t{4000});
+  put(rest, 3.0e-6);
+  put(rest, 17.5);
+  put(rest, std::uint64_t{1});
+  const std::string payload = "old state";
+  put(rest, static_cast<std::uint64_t>(payload.size()));
+  rest += payload;
+  const std::filesystem::path file = "checkpoint_format2.bin";
+  std::ofstream(file, std::ios::binary) << sealed(rest);
+  const Checkpoint back = read_checkpoint(file, "hooke/history/sjkr/cdt");
+  CHECK(back.scenario == "name = \"old\"\n");
+  CHECK(back.step == 4000);
+  CHECK(back.lowest_mean_speed == 3.0e-6);
+  CHECK(back.wall_seconds == 17.5);
+  CHECK(back.equilibrium_streak == 1);
+  CHECK(back.builds.empty());
+  CHECK(back.payload == payload);
+
+  // A format this dempack does not know yet is refused by name, not misread.
+  std::string future = rest;
+  const std::uint32_t v = checkpoint_format_version + 1;
+  std::memcpy(future.data(), &v, sizeof v);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << sealed(future);
+  const std::string refusal = "format version " + std::to_string(v);
+  CHECK_THROWS_WITH_AS(read_checkpoint(file), doctest::Contains(refusal.c_str()), CheckpointError);
   std::filesystem::remove(file);
 }

@@ -24,6 +24,7 @@
 #include <vector>
 
 
+#include <dempack/core/json.hpp>
 #include <dempack/io/checkpoint.hpp>
 #include <dempack/io/scenario.hpp>
 
@@ -232,6 +233,7 @@ TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an unint
   REQUIRE_MESSAGE(rest.status == 0, rest.output);
   // From the checkpoint, not from the start (which would give the same bits too).
   CHECK(rest.output.find("resumed " + b.string() + " at step 6500") != std::string::npos);
+  CHECK(rest.output.find("written by build") == std::string::npos);   // the same program both times
   const std::string summary = slurp(b / "summary.json");
   CHECK(json_string_field(summary, "state_checksum") == reference);
   CHECK(json_string_field(summary, "stop_reason") == "time_cap");
@@ -239,6 +241,36 @@ TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an unint
   // runs (rows the 10 s wall-clock timer adds are not compared); wall-clock columns are left out.
   CHECK(progress_rows(slurp(a / "thermo.csv"), 2000) == progress_rows(slurp(b / "thermo.csv"), 2000));
   CHECK(progress_rows(slurp(a / "thermo.csv"), 2000).size() == 5);   // steps 0, 2000, ..., 8000
+}
+
+TEST_CASE("pack: a checkpoint names the programs that ran it, and a resume by another says so and lists both") {
+  const fs::path d = fresh_dir("builds");
+  const std::string bed = small_bed + softened + " --set output.progress_every_steps=2000";
+  REQUIRE(run(bed + " --out " + d.string() + " --stop-after-steps 1000").status == 0);
+  const dempack::test::ProgramRun version = dempack::test::run_dempack("version", {});
+  const std::size_t at = version.out.find("build: ");
+  REQUIRE(at != std::string::npos);
+  const std::string self = version.out.substr(at + 7, version.out.find('\n', at) - at - 7);
+  dempack::Checkpoint c = dempack::read_checkpoint(d / "checkpoint.bin");
+  CHECK(c.builds == std::vector<std::string>{self});
+  // As if an earlier program (another commit, say) had written it.
+  const std::string other = "0123abc; GNU 11.0.0; -O2";
+  c.builds = {other};
+  dempack::write_checkpoint(d / "checkpoint.bin", c);
+  const Result rest = run("--resume " + d.string());
+  REQUIRE_MESSAGE(rest.status == 0, rest.output);
+  CHECK(rest.output.find("note: the checkpoint was written by build " + other + "; this is build " + self) !=
+        std::string::npos);
+  const std::string summary = slurp(d / "summary.json");
+  CHECK(json_string_field(summary, "build") == self);
+  const dempack::json::Value parsed = dempack::json::parse(summary);
+  const dempack::json::Value* builds = parsed.find("builds");
+  REQUIRE(builds != nullptr);
+  REQUIRE(builds->array().size() == 2);
+  CHECK(builds->array()[0].string() == other);
+  CHECK(builds->array()[1].string() == self);
+  // The final checkpoint carries both on.
+  CHECK(dempack::read_checkpoint(d / "checkpoint.bin").builds == std::vector<std::string>{other, self});
 }
 
 TEST_CASE("pack: a run killed with SIGKILL resumes from its last checkpoint to the same bits") {

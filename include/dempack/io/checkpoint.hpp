@@ -5,9 +5,12 @@
 //   starting value: detail::checkpoint_hash_basis) | u32 format version |
 //   u32 length + dempack version string | u32 length + model name | u32 length + scenario (TOML text) |
 //   u64 step | f64 lowest mean speed after the minimum time | f64 wall seconds so far |
-//   (version 2:) u64 consecutive equilibrium checks passed | u64 payload length | payload
+//   (version 2:) u64 consecutive equilibrium checks passed |
+//   (version 3:) u32 count + per build (u32 length + text) the programs that ran it |
+//   u64 payload length | payload
 //
-// Version 1 files (without the equilibrium count, which they read as 0) are still read.
+// Version 1 and 2 files are still read: without the equilibrium count they read it as 0, without
+// the builds as an empty list (the programs that wrote them are not known).
 //
 // Written to "<path>.tmp", flushed to disk and renamed, so a run killed while writing leaves the
 // previous checkpoint intact. Reading refuses, with a message saying which, a file that is not a checkpoint, one of
@@ -24,6 +27,7 @@
 #include <string_view>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 #include <dempack/io/atomic_file.hpp>
 #include <dempack/version.hpp>
@@ -36,7 +40,7 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 
 struct Checkpoint {
   std::string dempack_version;
@@ -46,6 +50,10 @@ struct Checkpoint {
   double lowest_mean_speed = INFINITY;   ///< m/s, of the run so far (the stop rule's reach)
   double wall_seconds = 0;               ///< wall-clock time of the run so far, all sessions
   std::uint64_t equilibrium_streak = 0;  ///< consecutive equilibrium checks passed (stop rule state)
+  /// The programs that ran the run so far, oldest first, each once per change (the caller's
+  /// identification, e.g. commit and compiler): one build's resume is bitwise the uninterrupted
+  /// run, another's only if it computes the same.
+  std::vector<std::string> builds;
   std::string payload;                   ///< Simulation::write_state bytes
 };
 
@@ -124,6 +132,8 @@ inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint
   detail::put(fields, c.lowest_mean_speed);
   detail::put(fields, c.wall_seconds);
   detail::put(fields, c.equilibrium_streak);
+  detail::put(fields, static_cast<std::uint32_t>(c.builds.size()));
+  for (const std::string& b : c.builds) detail::put_string(fields, b);
   detail::put(fields, static_cast<std::uint64_t>(c.payload.size()));
   const std::string head = fields.str();
   std::ostringstream hash;
@@ -156,7 +166,7 @@ inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::
   if (detail::fnv1a(std::string_view(bytes).substr(detail::checkpoint_magic_size + sizeof hash)) != hash)
     throw CheckpointError("checkpoint " + path.string() + " is damaged or truncated (checksum mismatch): refusing to resume");
   const auto version = r.get<std::uint32_t>();
-  if (version != checkpoint_format_version && version != 1)
+  if (version < 1 || version > checkpoint_format_version)
     throw CheckpointError("checkpoint " + path.string() + " has format version " + std::to_string(version) +
                           "; this dempack (" + version_string + ") reads versions 1 to " +
                           std::to_string(checkpoint_format_version));
@@ -171,6 +181,10 @@ inline Checkpoint read_checkpoint(const std::filesystem::path& path, const std::
   c.lowest_mean_speed = r.get<double>();
   c.wall_seconds = r.get<double>();
   if (version >= 2) c.equilibrium_streak = r.get<std::uint64_t>();
+  if (version >= 3) {
+    const auto count = r.get<std::uint32_t>();
+    for (std::uint32_t k = 0; k < count; ++k) c.builds.push_back(r.get_string());
+  }
   const auto size = r.get<std::uint64_t>();
   if (!expected_model.empty() && c.model_name != expected_model)
     throw CheckpointError("checkpoint " + path.string() + " was written by contact model '" + c.model_name +
