@@ -16,6 +16,9 @@ run DIR reads, each when present:
     force_distribution_pair.csv,
     force_distribution_wall.csv,
     net_force_distribution.csv       -> force_distributions   density against f/<f>
+    force_distribution_pair_signed.csv,
+    force_distribution_wall_signed.csv -> normal_force_signed  density against the signed F_n
+                                                     (< 0: tensile, held by cohesion)
     thermo.csv                       -> thermo       mean speed and kinetic energy against time
     structure.csv                    -> structure    porosity, Z and the stop rules' equilibrium
                                                      ratios against time
@@ -313,6 +316,38 @@ def plot_forces_run(d: Path, out: Path, title: str, written: list[Path]) -> None
     save(fig, out, "force_distributions", written)
 
 
+def plot_signed_forces_run(d: Path, out: Path, title: str, written: list[Path]) -> None:
+    cols = ["f_lo_N", "f_hi_N", "count", "probability_density_per_N"]
+    files = (("force_distribution_pair_signed.csv", "particle-particle"),
+             ("force_distribution_wall_signed.csv", "particle-wall"))
+    curves, lines = [], ["signed normal contact force (< 0: tensile, held by cohesion; empty bins not drawn)"]
+    for name, label in files:
+        t = read_optional(d / name, cols)
+        if t is None:
+            continue
+        lo, hi, count = t.numbers("f_lo_N"), t.numbers("f_hi_N"), t.numbers("count")
+        total = float(np.sum(count))
+        if not total > 0:
+            lines.append("no samples: " + label)
+            continue
+        tensile = float(np.sum(count[hi <= 0]))  # 0 is a bin edge: these bins hold the F_n < 0
+        curves.append((label, 0.5 * (lo + hi), t.numbers("probability_density_per_N")))
+        lines.append(f"{label}: {total:.0f} contacts, {tensile / total:.0%} tensile")
+    if not curves:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+    for (label, x, y), m in zip(curves, MARKERS):
+        ax.plot(x, np.where(y > 0, y, np.nan), marker=m, ms=3, lw=1, label=label)
+    if log_scale_useful(np.concatenate([c[2] for c in curves])):
+        ax.set_yscale("log")
+    ax.axvline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("normal contact force F_n (N)")
+    ax.set_ylabel("probability density (1/N)")
+    ax.legend()
+    header(fig, title, lines)
+    save(fig, out, "normal_force_signed", written)
+
+
 def plot_thermo_run(d: Path, out: Path, title: str, written: list[Path]) -> None:
     t = read_optional(d / "thermo.csv", ["time_s", "mean_speed_m_s", "kinetic_energy_J"])
     if t is None or not t.rows:
@@ -369,11 +404,12 @@ def plot_structure_run(d: Path, out: Path, title: str, written: list[Path]) -> N
     save(fig, out, "structure", written)
 
 
-RUN_PLOTS = (plot_rdf_run, plot_profile_run, plot_coordination_run, plot_forces_run, plot_thermo_run,
-             plot_structure_run)
+RUN_PLOTS = (plot_rdf_run, plot_profile_run, plot_coordination_run, plot_forces_run, plot_signed_forces_run,
+             plot_thermo_run, plot_structure_run)
 RUN_FILES = ("rdf.csv", "solid_fraction_profile.csv", "coordination_distribution.csv",
              "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv",
-             "thermo.csv", "structure.csv")
+             "force_distribution_pair_signed.csv", "force_distribution_wall_signed.csv", "thermo.csv",
+             "structure.csv")
 
 
 def cmd_run(d: Path) -> list[Path]:

@@ -152,11 +152,11 @@ bool finished_run(const fs::path& dir) { return study::read_run(dir).has_value()
 
 /// Whether `name` is a file `dempack pack` writes (and may replace with --force).
 bool written_by_pack(const std::string& name) {
-  static const std::set<std::string> fixed = {
-      "summary.json", "scenario.toml", "thermo.csv", "particles.pvd", "checkpoint.bin", "structure.csv", "rdf.csv",
-      "solid_fraction_profile.csv", "coordination_distribution.csv", "particles.csv", "force_distribution_pair.csv",
-      "force_distribution_wall.csv", "net_force_distribution.csv", "figures", folder_lock_file};
+  static const std::set<std::string> fixed = {"summary.json",  "scenario.toml", "thermo.csv", "particles.pvd",
+                                              "checkpoint.bin", "structure.csv", "figures",    folder_lock_file};
   if (fixed.count(name)) return true;
+  for (const char* table : analysis::table_files)
+    if (name == table) return true;
   // A temporary of an atomic write (name.tmp, or name.PID.tmp where several processes may write
   // it: a study's scenario.toml) that a kill left behind.
   if (const std::string target = io::atomic_target_name(name); !target.empty()) return written_by_pack(target);

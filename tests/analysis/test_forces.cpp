@@ -186,6 +186,8 @@ TEST_CASE("forces: a contact held by cohesion, with a tangential part, and a sph
   CHECK(f.pair.tensile == 1);
   CHECK(f.wall.tensile == 0);
   CHECK(f.pair.normal == std::vector<double>{1e-7});   // |F_n|: the histogram holds magnitudes
+  CHECK(f.pair.signed_normal == std::vector<double>{-1e-7});   // and the signed one the sign
+  CHECK(f.wall.signed_normal == std::vector<double>{2e-7, 1e-7});
   REQUIRE(f.pair.magnitude.size() == 1);
   CHECK(f.pair.magnitude[0] == doctest::Approx(pair).epsilon(1e-15));
   CHECK(f.wall.normal == std::vector<double>{2e-7, 1e-7});
@@ -194,4 +196,28 @@ TEST_CASE("forces: a contact held by cohesion, with a tangential part, and a sph
   CHECK(f.net[0] == doctest::Approx(std::sqrt(49e-16 + 9e-14)).epsilon(1e-15));
   CHECK(f.sum_of_magnitudes[0] == doctest::Approx(pair + 3e-7).epsilon(1e-15));
   CHECK(f.sum_of_magnitudes[1] == doctest::Approx(pair).epsilon(1e-15));
+}
+
+TEST_CASE("forces: the signed histogram has 0 as a bin edge, tensile forces below it, compressive above") {
+  // -3 ... 5 N in 8 bins: the negative side gets 8 x 3/8 = 3 bins, both sides 1 N wide.
+  const analysis::Histogram h = analysis::signed_histogram({-3, -1, 0, 0.5, 2, 5}, 8);
+  CHECK(h.origin == -3.0);
+  CHECK(h.width == 1.0);
+  CHECK(h.lo(3) == 0.0);
+  CHECK(h.counts == std::vector<std::size_t>{1, 0, 1, 2, 0, 1, 0, 1});   // 0 is compressive (F_n >= 0)
+  CHECK(h.total == 6);
+  // Unequal sides: the wider bin of the two serves both, so the range covers both ends.
+  // -1 and 4 in 4 bins: one bin below 0 (4 x 1/5 rounds to 1), three above, 4/3 wide.
+  const analysis::Histogram u = analysis::signed_histogram({-1e-7, 1e-7, 4e-7}, 4);
+  CHECK(u.width == doctest::Approx(4e-7 / 3).epsilon(1e-14));
+  CHECK(u.lo(1) == doctest::Approx(0.0).scale(1e-7).epsilon(1e-14));
+  CHECK(u.lo(0) <= -1e-7);
+  CHECK(u.hi(3) >= 4e-7 * (1 - 1e-15));
+  CHECK(u.counts == std::vector<std::size_t>{1, 1, 0, 1});
+  // One sign only: the bins start or end at 0. Both signs in one bin asked: two bins.
+  CHECK(analysis::signed_histogram({-2, -1}, 2).counts == std::vector<std::size_t>{1, 1});
+  CHECK(analysis::signed_histogram({-2, -1}, 2).hi(1) == 0.0);
+  CHECK(analysis::signed_histogram({1, 2}, 2).origin == 0.0);
+  CHECK(analysis::signed_histogram({-1, 1}, 1).counts == std::vector<std::size_t>{1, 1});
+  CHECK(analysis::signed_histogram({}, 5).counts == std::vector<std::size_t>(5, 0));
 }

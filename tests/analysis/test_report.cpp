@@ -1,8 +1,10 @@
 // analyze_and_write: the files a packing run and `dempack analyze` leave, and the JSON object.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -38,7 +40,8 @@ TEST_CASE("report: analyze_and_write writes the tables and returns the analysis 
   analysis::AnalysisOptions o;
   const json::Value v = analysis::analyze_and_write(p, o, dir);
   for (const char* f : {"coordination_distribution.csv", "solid_fraction_profile.csv", "rdf.csv", "particles.csv",
-                        "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv"}) {
+                        "force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv",
+                        "force_distribution_pair_signed.csv", "force_distribution_wall_signed.csv"}) {
     CAPTURE(std::string(f));
     CHECK(std::filesystem::exists(dir / f));
   }
@@ -47,6 +50,28 @@ TEST_CASE("report: analyze_and_write writes the tables and returns the analysis 
   CHECK(lines(rdf) == 1 + 250);   // 5 d in bins of 0.02 d
   CHECK(lines(slurp(dir / "particles.csv")) == 1 + p.size());
   CHECK(lines(slurp(dir / "force_distribution_pair.csv")) == 1 + o.force_bins);
+  const std::string signed_pair = slurp(dir / "force_distribution_pair_signed.csv");
+  CHECK(signed_pair.rfind("f_lo_N,f_hi_N,count,probability_density_per_N\n", 0) == 0);
+  CHECK(lines(signed_pair) == 1 + o.force_bins);
+  {   // a probability density: its integral over the bins is 1
+    std::istringstream rows(signed_pair);
+    std::string row;
+    std::getline(rows, row);
+    double integral = 0;
+    while (std::getline(rows, row)) {
+      double lo, hi, count, density;
+      char comma;
+      std::istringstream cells(row);
+      cells >> lo >> comma >> hi >> comma >> count >> comma >> density;
+      integral += density * (hi - lo);
+    }
+    CHECK(integral == doctest::Approx(1.0).epsilon(1e-12));
+  }
+  // Every table written is one the programs know as the analysis's own (analysis::table_files).
+  for (const json::Value& f : v.find("files")->array()) {
+    CAPTURE(f.string());
+    CHECK(std::count(std::begin(analysis::table_files), std::end(analysis::table_files), f.string()) == 1);
+  }
   const std::string json = v.dump();
   for (const char* key : {"\"coordination\"", "\"porosity\"", "\"bulk\"", "\"bed\"", "\"h_bed_m\"", "\"rdf\"",
                           "\"forces\"", "\"paper_comparable\"", "\"mean_contact_force_N\"",

@@ -4,7 +4,10 @@
 //
 //  - normal-force magnitudes |F_n| over particle-particle contacts, and separately over
 //    particle-wall contacts (with the count of tensile, i.e. cohesion-held, contacts; their
-//    histograms hold the magnitudes, tensile and compressive together);
+//    histograms hold the magnitudes, tensile and compressive together, as the paper's Figures
+//    13-14 plot a force's size);
+//  - the signed normal forces F_n, same split (> 0 pushes apart, < 0 held by cohesion): in a
+//    cohesive bed about half the contacts are tensile, which only a signed histogram shows;
 //  - magnitudes of the whole contact force |F_ij| (normal + tangential), same split;
 //  - per particle: the magnitude of the net contact force |sum_j F_ij| (no gravity), and the sum
 //    of the magnitudes sum_j |F_ij|.
@@ -48,13 +51,14 @@ inline SampleStats stats_of(const std::vector<double>& v) {
   return s;
 }
 
-/// Equal bins from 0 to the largest sample (N).
+/// Equal bins from `origin` (0 for magnitudes) to the largest sample (N).
 struct Histogram {
+  double origin = 0;
   double width = 0;
   std::vector<std::size_t> counts;
   std::size_t total = 0;
-  double lo(std::size_t k) const noexcept { return static_cast<double>(k) * width; }
-  double hi(std::size_t k) const noexcept { return static_cast<double>(k + 1) * width; }
+  double lo(std::size_t k) const noexcept { return origin + static_cast<double>(k) * width; }
+  double hi(std::size_t k) const noexcept { return origin + static_cast<double>(k + 1) * width; }
 };
 
 inline Histogram histogram(const std::vector<double>& samples, std::size_t bins) {
@@ -71,7 +75,46 @@ inline Histogram histogram(const std::vector<double>& samples, std::size_t bins)
   return h;
 }
 
+/// Equal bins over signed samples from below the smallest to above the largest, with 0 always an
+/// edge: a bin holds tensile (< 0) or compressive (>= 0) forces, never both. Of `bins`, the
+/// negative side gets its share of the range (at least one bin when a sample is negative).
+inline Histogram signed_histogram(const std::vector<double>& samples, std::size_t bins) {
+  Histogram h;
+  h.total = samples.size();
+  double lo = 0, hi = 0;
+  bool tensile = false, compressive = false;
+  for (double s : samples) {
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+    (s < 0 ? tensile : compressive) = true;
+  }
+  // Both signs need a bin each.
+  const std::size_t n = std::max<std::size_t>(bins, tensile && compressive ? 2 : 1);
+  h.counts.assign(n, 0);
+  std::size_t below = 0;   // bins below 0
+  if (tensile && compressive) {
+    const double share = std::round(static_cast<double>(n) * -lo / (hi - lo));
+    below = std::clamp<std::size_t>(static_cast<std::size_t>(share), 1, n - 1);
+  } else if (tensile) {
+    below = n;
+  }
+  const double width_below = below > 0 ? -lo / static_cast<double>(below) : 0.0;
+  const double width_above = below < n ? hi / static_cast<double>(n - below) : 0.0;
+  h.width = std::max(width_below, width_above);
+  if (!(h.width > 0)) h.width = 1.0;   // no samples, or all zero
+  h.origin = -static_cast<double>(below) * h.width;
+  for (double s : samples) {
+    // The side by the sign, the bin within it by the distance from the side's start.
+    const std::size_t k =
+        s < 0 ? std::min(below - 1, static_cast<std::size_t>(std::max(0.0, s - h.origin) / h.width))
+              : below + std::min(n - 1 - below, static_cast<std::size_t>(s / h.width));
+    ++h.counts[k];
+  }
+  return h;
+}
+
 struct ContactForceSamples {
+  std::vector<double> signed_normal;   ///< F_n per contact, N: > 0 pushes apart, < 0 tensile
   std::vector<double> normal;      ///< |F_n| per contact, N
   std::vector<double> magnitude;   ///< |F| per contact, N
   std::size_t tensile = 0;         ///< contacts with F_n < 0 (held by cohesion)
@@ -95,6 +138,7 @@ inline ForceStatistics force_statistics(const Packing& p) {
     for (const ContactRecord& c : *p.contacts) {
       ContactForceSamples& s = c.is_wall() ? f.wall : f.pair;
       const double magnitude = c.force.norm();
+      s.signed_normal.push_back(c.normal_force);
       s.normal.push_back(std::abs(c.normal_force));
       s.magnitude.push_back(magnitude);
       if (c.normal_force < 0) ++s.tensile;

@@ -10,7 +10,9 @@
 //   particles.csv                  per particle: id, x, y, z, r, Z pairs, Z walls, |net force|
 //   force_distribution_pair.csv    histogram of |F_n| over particle-particle contacts  } only when the
 //   force_distribution_wall.csv    histogram of |F_n| over particle-wall contacts      } packing has
-//   net_force_distribution.csv     histogram of |net contact force| per particle       } forces
+//   force_distribution_pair_signed.csv, force_distribution_wall_signed.csv             } forces
+//                                  the same of the signed F_n (< 0: tensile)           }
+//   net_force_distribution.csv     histogram of |net contact force| per particle       }
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -110,11 +112,18 @@ class CsvFile {
 
 inline json::Value contact_stats_json(const ContactForceSamples& s) {
   const SampleStats normal = stats_of(s.normal), magnitude = stats_of(s.magnitude);
+  const auto [least, most] = std::minmax_element(s.signed_normal.begin(), s.signed_normal.end());
+  const bool any = !s.signed_normal.empty();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   return json::Object{{"contacts", normal.count},
                       {"tensile", s.tensile},
                       {"mean_normal_force_N", normal.mean},
                       {"max_normal_force_N", normal.max},
-                      {"mean_force_magnitude_N", magnitude.mean}};
+                      {"mean_force_magnitude_N", magnitude.mean},
+                      // Signed (< 0: tensile): the mean is the load the contacts carry on balance.
+                      {"mean_signed_normal_force_N", stats_of(s.signed_normal).mean},
+                      {"min_signed_normal_force_N", any ? *least : nan},
+                      {"max_signed_normal_force_N", any ? *most : nan}};
 }
 
 inline void write_histogram(const std::filesystem::path& path, const std::vector<double>& samples, std::size_t bins) {
@@ -125,6 +134,19 @@ inline void write_histogram(const std::filesystem::path& path, const std::vector
     const double density =
         h.total > 0 ? static_cast<double>(h.counts[k]) / (static_cast<double>(h.total) * h.width) : 0.0;
     f.row(h.lo(k), h.hi(k), 0.5 * (h.lo(k) + h.hi(k)) / mean, h.counts[k], density);
+  }
+  f.write();
+}
+
+/// Signed samples have no positive mean to scale by: the columns are the bin's edges and density.
+inline void write_signed_histogram(const std::filesystem::path& path, const std::vector<double>& samples,
+                                   std::size_t bins) {
+  const Histogram h = signed_histogram(samples, bins);
+  CsvFile f(path, "f_lo_N,f_hi_N,count,probability_density_per_N");
+  for (std::size_t k = 0; k < h.counts.size(); ++k) {
+    const double density =
+        h.total > 0 ? static_cast<double>(h.counts[k]) / (static_cast<double>(h.total) * h.width) : 0.0;
+    f.row(h.lo(k), h.hi(k), h.counts[k], density);
   }
   f.write();
 }
@@ -247,6 +269,13 @@ inline json::Value to_json(const AnalysisResult& a, const Packing& p, const std:
   return out;
 }
 
+/// Every table write_tables() may write (which it writes depends on the packing and the options),
+/// for a program that must tell its own files in a folder from a user's.
+inline constexpr const char* table_files[] = {
+    "coordination_distribution.csv",      "solid_fraction_profile.csv",         "rdf.csv",
+    "particles.csv",                      "force_distribution_pair.csv",        "force_distribution_wall.csv",
+    "force_distribution_pair_signed.csv", "force_distribution_wall_signed.csv", "net_force_distribution.csv"};
+
 /// Writes the CSV tables into `dir` (created if needed); returns their names.
 inline std::vector<std::string> write_tables(const AnalysisResult& a, const Packing& p,
                                              const std::filesystem::path& dir) {
@@ -304,6 +333,10 @@ inline std::vector<std::string> write_tables(const AnalysisResult& a, const Pack
     detail::write_histogram(dir / files.back(), a.forces.pair.normal, bins);
     files.push_back("force_distribution_wall.csv");
     detail::write_histogram(dir / files.back(), a.forces.wall.normal, bins);
+    files.push_back("force_distribution_pair_signed.csv");
+    detail::write_signed_histogram(dir / files.back(), a.forces.pair.signed_normal, bins);
+    files.push_back("force_distribution_wall_signed.csv");
+    detail::write_signed_histogram(dir / files.back(), a.forces.wall.signed_normal, bins);
   }
   if (a.forces.has_net) {
     files.push_back("net_force_distribution.csv");
