@@ -649,20 +649,28 @@ inline std::string fix_separators(const std::string& text) {
 }
 
 /// A warning naming the finished runs analysed by an older dempack ("" if none): their quantities
-/// may mean something else (version 1: net forces without cohesion across gaps).
+/// may mean something else (version 1: net forces without cohesion across gaps, which only van der
+/// Waals cells feel), and says how many of them lose a value in the tables for it.
 inline std::string older_analyses(const std::vector<StudyRun>& runs,
                                   const std::vector<std::optional<RunRecord>>& records) {
   std::vector<std::string> names;
-  for (std::size_t k = 0; k < runs.size(); ++k)
-    if (records[k] && records[k]->analysis_version != analysis::analysis_version) names.push_back(runs[k].folder);
+  std::size_t with_vdw = 0;   // whose net force older_meaning() leaves out
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (!records[k] || records[k]->analysis_version == analysis::analysis_version) continue;
+    names.push_back(runs[k].folder);
+    if (runs[k].scenario.model.cohesion.find("vdw") != std::string::npos) ++with_vdw;
+  }
   if (names.empty()) return "";
-  return std::to_string(names.size()) +
-         " finished run(s) were analysed by an older dempack (analysis version other than " +
-         std::to_string(analysis::analysis_version) + ", or none: runs analysed before 2026-12-18 do not record it): " +
-         join_first(names, ", ", 5) +
-         ". Runs analysed before commit 021c2f2 (2026-12-16) left cohesion across gaps out of a particle's net "
-         "force, so their mean_net_force_N differs in van der Waals cells: the tables leave that value of theirs "
-         "out there (rerun them, removing their folders, to have it)";
+  std::string w = std::to_string(names.size()) +
+                  " finished run(s) were analysed by an older dempack (analysis version other than " +
+                  std::to_string(analysis::analysis_version) +
+                  ", or none: runs analysed before 2026-12-18 do not record it): " + join_first(names, ", ", 5) +
+                  ". Runs analysed before commit 021c2f2 (2026-12-16) left cohesion across gaps out of a particle's "
+                  "net force, so their mean_net_force_N differs in van der Waals cells, and only there. ";
+  if (with_vdw == 0)
+    return w + "None of these is in such a cell: every value of theirs is in the tables";
+  return w + std::to_string(with_vdw) + " of them " + (with_vdw == 1 ? "is" : "are") +
+         ": the tables leave that value of theirs out (rerun them, removing their folders, to have it)";
 }
 
 /// How the finished runs stopped, for tables.md ("" if none finished): the count per stop reason
