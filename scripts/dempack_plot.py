@@ -330,8 +330,9 @@ def plot_signed_forces_run(d: Path, out: Path, title: str, written: list[Path]) 
         if not total > 0:
             lines.append("no samples: " + label)
             continue
-        tensile = float(np.sum(count[hi <= 0]))  # 0 is a bin edge: these bins hold the F_n < 0
-        curves.append((label, 0.5 * (lo + hi), t.numbers("probability_density_per_N")))
+        mid = 0.5 * (lo + hi)
+        tensile = float(np.sum(count[mid < 0]))  # 0 is a bin edge: these bins hold the F_n < 0
+        curves.append((label, mid, t.numbers("probability_density_per_N")))
         lines.append(f"{label}: {total:.0f} contacts, {tensile / total:.0%} tensile")
     if not curves:
         return

@@ -201,23 +201,41 @@ TEST_CASE("forces: a contact held by cohesion, with a tangential part, and a sph
 TEST_CASE("forces: the signed histogram has 0 as a bin edge, tensile forces below it, compressive above") {
   // -3 ... 5 N in 8 bins: the negative side gets 8 x 3/8 = 3 bins, both sides 1 N wide.
   const analysis::Histogram h = analysis::signed_histogram({-3, -1, 0, 0.5, 2, 5}, 8);
-  CHECK(h.origin == -3.0);
+  CHECK(h.zero_bin == 3);
   CHECK(h.width == 1.0);
+  CHECK(h.lo(0) == -3.0);
   CHECK(h.lo(3) == 0.0);
-  CHECK(h.counts == std::vector<std::size_t>{1, 0, 1, 2, 0, 1, 0, 1});   // 0 is compressive (F_n >= 0)
+  CHECK(h.hi(7) == 5.0);
+  // Bins are [lo, hi): -1 starts the bin [-1, 0), 0 is compressive (F_n >= 0), 5 closes the last.
+  CHECK(h.counts == std::vector<std::size_t>{1, 0, 1, 2, 0, 1, 0, 1});
   CHECK(h.total == 6);
-  // Unequal sides: the wider bin of the two serves both, so the range covers both ends.
+  // Unequal sides: the wider bin of the two serves both, so the range covers both ends, exactly
+  // (the width is widened by ulps where its quotient rounded down).
   // -1 and 4 in 4 bins: one bin below 0 (4 x 1/5 rounds to 1), three above, 4/3 wide.
   const analysis::Histogram u = analysis::signed_histogram({-1e-7, 1e-7, 4e-7}, 4);
   CHECK(u.width == doctest::Approx(4e-7 / 3).epsilon(1e-14));
-  CHECK(u.lo(1) == doctest::Approx(0.0).scale(1e-7).epsilon(1e-14));
+  CHECK(u.lo(1) == 0.0);
   CHECK(u.lo(0) <= -1e-7);
-  CHECK(u.hi(3) >= 4e-7 * (1 - 1e-15));
+  CHECK(u.hi(3) >= 4e-7);
   CHECK(u.counts == std::vector<std::size_t>{1, 1, 0, 1});
+  // Widths whose quotients round: every extreme inside, over many ranges.
+  for (int k = 1; k <= 200; ++k) {
+    const double lo = -0.1 * k / 7.0, hi = 0.05 * k / 3.0;
+    const analysis::Histogram r = analysis::signed_histogram({lo, hi, 0.0, lo / 3}, 7);
+    CAPTURE(k);
+    CHECK(r.lo(0) <= lo);
+    CHECK(r.hi(6) >= hi);
+    CHECK(r.lo(r.zero_bin) == 0.0);
+    CHECK(r.counts[0] == 1);          // the smallest, in the first bin
+    CHECK(r.counts[6] >= 1);          // the largest, in the last
+    CHECK(r.counts[r.zero_bin] >= 1);   // 0, in the first bin above 0
+  }
   // One sign only: the bins start or end at 0. Both signs in one bin asked: two bins.
   CHECK(analysis::signed_histogram({-2, -1}, 2).counts == std::vector<std::size_t>{1, 1});
   CHECK(analysis::signed_histogram({-2, -1}, 2).hi(1) == 0.0);
-  CHECK(analysis::signed_histogram({1, 2}, 2).origin == 0.0);
+  CHECK(analysis::signed_histogram({1, 2}, 2).lo(0) == 0.0);
+  CHECK(analysis::signed_histogram({1, 2}, 2).counts == std::vector<std::size_t>{0, 2});
   CHECK(analysis::signed_histogram({-1, 1}, 1).counts == std::vector<std::size_t>{1, 1});
   CHECK(analysis::signed_histogram({}, 5).counts == std::vector<std::size_t>(5, 0));
+  CHECK(analysis::signed_histogram({0, 0}, 3).counts == std::vector<std::size_t>{2, 0, 0});
 }

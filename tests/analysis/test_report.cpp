@@ -33,8 +33,10 @@ std::size_t lines(const std::string& s) {
 
 TEST_CASE("report: analyze_and_write writes the tables and returns the analysis object") {
   analysis::Packing p = test::lattice(test::Lattice::face_centred, 4, 1e-3);
-  // One made-up contact record so that the force tables appear.
-  p.contacts = std::vector<analysis::ContactRecord>{{0, 1, 2e-6, Vec3(0, 0, 2e-6)}, {0, -5, 1e-6, Vec3(0, 0, 1e-6)}};
+  // Made-up contact records so that the force tables appear, one tensile (held by cohesion) so
+  // that the signed tables have both sides.
+  p.contacts = std::vector<analysis::ContactRecord>{
+      {0, 1, 2e-6, Vec3(0, 0, 2e-6)}, {2, 3, -5e-7, Vec3(0, 0, -5e-7)}, {0, -5, 1e-6, Vec3(0, 0, 1e-6)}};
   const std::filesystem::path dir = "report_test_out";
   std::filesystem::remove_all(dir);
   analysis::AnalysisOptions o;
@@ -53,20 +55,30 @@ TEST_CASE("report: analyze_and_write writes the tables and returns the analysis 
   const std::string signed_pair = slurp(dir / "force_distribution_pair_signed.csv");
   CHECK(signed_pair.rfind("f_lo_N,f_hi_N,count,probability_density_per_N\n", 0) == 0);
   CHECK(lines(signed_pair) == 1 + o.force_bins);
-  {   // a probability density: its integral over the bins is 1
+  {   // a probability density: its integral over the bins is 1; both samples in it, split at 0
     std::istringstream rows(signed_pair);
     std::string row;
     std::getline(rows, row);
-    double integral = 0;
+    double integral = 0, tensile = 0, compressive = 0;
     while (std::getline(rows, row)) {
       double lo, hi, count, density;
       char comma;
       std::istringstream cells(row);
       cells >> lo >> comma >> hi >> comma >> count >> comma >> density;
       integral += density * (hi - lo);
+      (hi <= 0 ? tensile : compressive) += count;
+      CHECK((hi <= 0 || lo >= 0));   // no bin straddles 0
     }
-    CHECK(integral == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(tensile == 1);
+    CHECK(compressive == 1);
+    CHECK(integral == doctest::Approx(1.0).epsilon(1e-9));   // the CSV's 12 digits
   }
+  const json::Value* pair = v.find("forces") ? v.find("forces")->find("pair") : nullptr;
+  REQUIRE(pair != nullptr);
+  CHECK(pair->find("tensile")->number() == 1);
+  CHECK(pair->find("min_signed_normal_force_N")->number() == -5e-7);
+  CHECK(pair->find("max_signed_normal_force_N")->number() == 2e-6);
+  CHECK(pair->find("mean_signed_normal_force_N")->number() == doctest::Approx(7.5e-7).epsilon(1e-12));
   // Every table written is one the programs know as the analysis's own (analysis::table_files).
   for (const json::Value& f : v.find("files")->array()) {
     CAPTURE(f.string());

@@ -134,7 +134,7 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
   std::filesystem::remove(file);
 }
 
-TEST_CASE("a checkpoint of format 2 (before the builds were recorded) still reads, with no builds") {
+TEST_CASE("checkpoints of formats 1 and 2 (before the builds were recorded) still read, with no builds") {
   // Format 2's layout by hand: the fields up to the equilibrium count, then the payload.
   std::string rest;
   put(rest, std::uint32_t{2});
@@ -158,6 +158,27 @@ TEST_CASE("a checkpoint of format 2 (before the builds were recorded) still read
   CHECK(back.equilibrium_streak == 1);
   CHECK(back.builds.empty());
   CHECK(back.payload == payload);
+
+  // Format 1: no equilibrium count either (read as 0).
+  std::string first;
+  put(first, std::uint32_t{1});
+  put_string(first, version_string);
+  put_string(first, "hooke/history/sjkr/cdt");
+  put_string(first, "name = \"older\"\n");
+  put(first, std::uint64_t{2000});
+  put(first, 4.0e-6);
+  put(first, 8.5);
+  put(first, static_cast<std::uint64_t>(payload.size()));
+  first += payload;
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << sealed(first);
+  const Checkpoint oldest = read_checkpoint(file, "hooke/history/sjkr/cdt");
+  CHECK(oldest.scenario == "name = \"older\"\n");
+  CHECK(oldest.step == 2000);
+  CHECK(oldest.lowest_mean_speed == 4.0e-6);
+  CHECK(oldest.wall_seconds == 8.5);
+  CHECK(oldest.equilibrium_streak == 0);
+  CHECK(oldest.builds.empty());
+  CHECK(oldest.payload == payload);
 
   // A format this dempack does not know yet is refused by name, not misread.
   std::string future = rest;

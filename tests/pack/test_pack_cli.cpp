@@ -18,12 +18,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 
+#include <dempack/analysis/report.hpp>
 #include <dempack/core/json.hpp>
 #include <dempack/io/checkpoint.hpp>
 #include <dempack/io/scenario.hpp>
@@ -490,9 +492,11 @@ TEST_CASE("pack: the unbalanced-force rule ends a settled run, and a resumed run
   CAPTURE(finishing.output);
   REQUIRE(finishing.status == 0);
   CHECK(finishing.output.find("resumed " + f.string() + " at step " + std::to_string(before)) != std::string::npos);
-  for (const char* file : {"force_distribution_pair.csv", "force_distribution_wall.csv", "net_force_distribution.csv",
-                           "particles.csv", "rdf.csv", "coordination_distribution.csv", "structure.csv", "particles.pvd"}) {
+  std::vector<std::string> finals(std::begin(dempack::analysis::table_files), std::end(dempack::analysis::table_files));
+  finals.insert(finals.end(), {"structure.csv", "particles.pvd"});
+  for (const std::string& file : finals) {
     CAPTURE(file);
+    REQUIRE(fs::exists(a / file));
     CHECK(slurp(f / file) == slurp(a / file));
   }
   const std::string finished = slurp(f / "summary.json");

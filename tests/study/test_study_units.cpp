@@ -111,10 +111,6 @@ TEST_CASE("the report names the finished runs analysed by an older dempack") {
   CHECK(warning.find("1 finished run(s)") == 0);
   CHECK(warning.find(runs[0].folder) != std::string::npos);
   CHECK(warning.find(runs[1].folder) == std::string::npos);
-  // Whether it says a value is left out depends on the run's cohesion (only vdW feels the change).
-  const bool vdw = runs[0].scenario.model.cohesion.find("vdw") != std::string::npos;
-  CHECK((warning.find("1 of them is: the tables leave that value of theirs out") != std::string::npos) == vdw);
-  CHECK((warning.find("None of these is in such a cell") != std::string::npos) == !vdw);
   records[0].reset();   // unfinished runs are not records
   CHECK(dempack::study::detail::older_analyses(runs, records).empty());
 }
@@ -127,10 +123,34 @@ TEST_CASE("the older-analyses warning names five runs and counts the rest") {
   CHECK(warning.find("7 finished run(s)") == 0);
   CHECK(warning.find(runs[4].folder + ", and 2 more") != std::string::npos);
   CHECK(warning.find(runs[5].folder) == std::string::npos);
-  std::size_t vdw = 0;
-  for (std::size_t k = 0; k < 7; ++k) vdw += runs[k].scenario.model.cohesion.find("vdw") != std::string::npos;
-  REQUIRE(vdw > 1);   // the paper grid's first runs include Hertz with sJKR + vdW
-  CHECK(warning.find(std::to_string(vdw) + " of them are: the tables leave that value") != std::string::npos);
+}
+
+TEST_CASE("the older-analyses warning says a value is left out only where the cells leave one out") {
+  const auto runs = Study::paper_grid().runs();
+  const auto find = [&](const std::string& cohesion) {
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (runs[k].scenario.model.cohesion == cohesion) return k;
+    FAIL("no run with cohesion " << cohesion);
+    return runs.size();
+  };
+  const std::size_t vdw = find("sjkr+vdw"), none = find("none"), sjkr = find("sjkr");
+  std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());
+  records[none] = dempack::study::RunRecord{};   // version 1, no van der Waals: nothing left out
+  records[sjkr] = dempack::study::RunRecord{};
+  std::string warning = dempack::study::detail::older_analyses(runs, records);
+  CHECK(warning.find("2 finished run(s)") == 0);
+  CHECK(warning.find("None of these is in such a cell: every value of theirs is in the tables") != std::string::npos);
+  records[vdw] = dempack::study::RunRecord{};   // version 1 with van der Waals: its net force is left out
+  warning = dempack::study::detail::older_analyses(runs, records);
+  CHECK(warning.find("3 finished run(s)") == 0);
+  CHECK(warning.find("1 of them is: the tables leave that value of theirs out") != std::string::npos);
+  // A record of another version that older_meaning() keeps whole: named, nothing said left out.
+  records[none].reset();
+  records[sjkr].reset();
+  records[vdw]->analysis_version = dempack::analysis::analysis_version + 1;
+  warning = dempack::study::detail::older_analyses(runs, records);
+  CHECK(warning.find("1 finished run(s)") == 0);
+  CHECK(warning.find("None of these is in such a cell") != std::string::npos);
 }
 
 TEST_CASE("a cell leaves out the net force of older analyses where van der Waals acts, and nothing else") {

@@ -51,14 +51,20 @@ inline SampleStats stats_of(const std::vector<double>& v) {
   return s;
 }
 
-/// Equal bins from `origin` (0 for magnitudes) to the largest sample (N).
+/// Equal bins (N); bin `zero_bin` starts at 0 (0 for magnitudes). An edge is (k - zero_bin) times
+/// the width, one product and no sum, so that 0 is an edge exactly however the caller compiles.
 struct Histogram {
-  double origin = 0;
+  std::size_t zero_bin = 0;
   double width = 0;
   std::vector<std::size_t> counts;
   std::size_t total = 0;
-  double lo(std::size_t k) const noexcept { return origin + static_cast<double>(k) * width; }
-  double hi(std::size_t k) const noexcept { return origin + static_cast<double>(k + 1) * width; }
+  double lo(std::size_t k) const noexcept { return edge(k); }
+  double hi(std::size_t k) const noexcept { return edge(k + 1); }
+
+ private:
+  double edge(std::size_t k) const noexcept {
+    return (static_cast<double>(k) - static_cast<double>(zero_bin)) * width;
+  }
 };
 
 inline Histogram histogram(const std::vector<double>& samples, std::size_t bins) {
@@ -75,8 +81,8 @@ inline Histogram histogram(const std::vector<double>& samples, std::size_t bins)
   return h;
 }
 
-/// Equal bins over signed samples from below the smallest to above the largest, with 0 always an
-/// edge: a bin holds tensile (< 0) or compressive (>= 0) forces, never both. Of `bins`, the
+/// Equal bins over signed (finite) samples, the smallest and the largest inside them, with 0 always
+/// an edge: a bin holds tensile (< 0) or compressive (>= 0) forces, never both. Of `bins`, the
 /// negative side gets its share of the range (at least one bin when a sample is negative).
 inline Histogram signed_histogram(const std::vector<double>& samples, std::size_t bins) {
   Histogram h;
@@ -98,16 +104,23 @@ inline Histogram signed_histogram(const std::vector<double>& samples, std::size_
   } else if (tensile) {
     below = n;
   }
+  h.zero_bin = below;
   const double width_below = below > 0 ? -lo / static_cast<double>(below) : 0.0;
   const double width_above = below < n ? hi / static_cast<double>(n - below) : 0.0;
   h.width = std::max(width_below, width_above);
   if (!(h.width > 0)) h.width = 1.0;   // no samples, or all zero
-  h.origin = -static_cast<double>(below) * h.width;
+  // The quotients above round: widen by ulps until the end edges hold the extremes.
+  while (h.lo(0) > lo || h.hi(n - 1) < hi) h.width = std::nextafter(h.width, INFINITY);
   for (double s : samples) {
-    // The side by the sign, the bin within it by the distance from the side's start.
-    const std::size_t k =
-        s < 0 ? std::min(below - 1, static_cast<std::size_t>(std::max(0.0, s - h.origin) / h.width))
-              : below + std::min(n - 1 - below, static_cast<std::size_t>(s / h.width));
+    // The side by the sign, the bin within it by the distance from 0: bins are [lo, hi), so a
+    // tensile force of exactly m widths starts the m-th bin below 0.
+    std::size_t k;
+    if (s < 0) {
+      const double widths = std::ceil(-s / h.width);   // >= 1 unless the quotient underflows
+      k = below - std::clamp<std::size_t>(static_cast<std::size_t>(widths), 1, below);
+    } else {
+      k = below + std::min(n - 1 - below, static_cast<std::size_t>(s / h.width));
+    }
     ++h.counts[k];
   }
   return h;

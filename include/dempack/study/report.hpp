@@ -654,11 +654,13 @@ inline std::string fix_separators(const std::string& text) {
 inline std::string older_analyses(const std::vector<StudyRun>& runs,
                                   const std::vector<std::optional<RunRecord>>& records) {
   std::vector<std::string> names;
-  std::size_t with_vdw = 0;   // whose net force older_meaning() leaves out
+  std::size_t left_out = 0;   // runs with a value make_cells leaves out (older_meaning)
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (!records[k] || records[k]->analysis_version == analysis::analysis_version) continue;
     names.push_back(runs[k].folder);
-    if (runs[k].scenario.model.cohesion.find("vdw") != std::string::npos) ++with_vdw;
+    bool any = false;
+    for (std::size_t q = 0; q < quantities().size(); ++q) any = any || older_meaning(runs[k], *records[k], q);
+    if (any) ++left_out;
   }
   if (names.empty()) return "";
   std::string w = std::to_string(names.size()) +
@@ -667,9 +669,8 @@ inline std::string older_analyses(const std::vector<StudyRun>& runs,
                   ", or none: runs analysed before 2026-12-18 do not record it): " + join_first(names, ", ", 5) +
                   ". Runs analysed before commit 021c2f2 (2026-12-16) left cohesion across gaps out of a particle's "
                   "net force, so their mean_net_force_N differs in van der Waals cells, and only there. ";
-  if (with_vdw == 0)
-    return w + "None of these is in such a cell: every value of theirs is in the tables";
-  return w + std::to_string(with_vdw) + " of them " + (with_vdw == 1 ? "is" : "are") +
+  if (left_out == 0) return w + "None of these is in such a cell: every value of theirs is in the tables";
+  return w + std::to_string(left_out) + " of them " + (left_out == 1 ? "is" : "are") +
          ": the tables leave that value of theirs out (rerun them, removing their folders, to have it)";
 }
 
