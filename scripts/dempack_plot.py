@@ -284,6 +284,16 @@ def force_density_over_mean(t: Table) -> tuple[np.ndarray, np.ndarray] | None:
     return x, dens * abs(float(np.median(ratio)))  # the same <f> on every row
 
 
+def density_curves(curves: list[tuple[str, np.ndarray, np.ndarray]]):
+    """One axis with a line per (label, x, density); empty bins not drawn, log scale where useful."""
+    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
+    for (label, x, y), m in zip(curves, MARKERS):
+        ax.plot(x, np.where(y > 0, y, np.nan), marker=m, ms=3, lw=1, label=label)
+    if log_scale_useful(np.concatenate([c[2] for c in curves])):
+        ax.set_yscale("log")
+    return fig, ax
+
+
 def plot_forces_run(d: Path, out: Path, title: str, written: list[Path]) -> None:
     cols = ["f_lo_N", "f_hi_N", "f_mid_over_mean", "probability_density_per_N"]
     files = (("force_distribution_pair.csv", "particle-particle normal force"),
@@ -301,11 +311,7 @@ def plot_forces_run(d: Path, out: Path, title: str, written: list[Path]) -> None
             curves.append((label, *xy))
     if not curves:
         return
-    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
-    for (label, x, y), m in zip(curves, MARKERS):
-        ax.plot(x, np.where(y > 0, y, np.nan), marker=m, ms=3, lw=1, label=label)
-    if log_scale_useful(np.concatenate([c[2] for c in curves])):
-        ax.set_yscale("log")
+    fig, ax = density_curves(curves)
     ax.set_xlabel("f / <f> (each distribution over its own mean)")
     ax.set_ylabel("probability density per unit f/<f> (-)")
     ax.legend()
@@ -336,11 +342,7 @@ def plot_signed_forces_run(d: Path, out: Path, title: str, written: list[Path]) 
         lines.append(f"{label}: {total:.0f} contacts, {tensile / total:.0%} tensile")
     if not curves:
         return
-    fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
-    for (label, x, y), m in zip(curves, MARKERS):
-        ax.plot(x, np.where(y > 0, y, np.nan), marker=m, ms=3, lw=1, label=label)
-    if log_scale_useful(np.concatenate([c[2] for c in curves])):
-        ax.set_yscale("log")
+    fig, ax = density_curves(curves)
     ax.axvline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("normal contact force F_n (N)")
     ax.set_ylabel("probability density (1/N)")

@@ -135,53 +135,38 @@ TEST_CASE("a checkpoint file is magic, FNV-1a of the rest, the fields, then the 
 }
 
 TEST_CASE("checkpoints of formats 1 and 2 (before the builds were recorded) still read, with no builds") {
-  // Format 2's layout by hand: the fields up to the equilibrium count, then the payload.
-  std::string rest;
-  put(rest, std::uint32_t{2});
-  put_string(rest, version_string);
-  put_string(rest, "hooke/history/sjkr/cdt");
-  put_string(rest, "name = \"old\"\n");
-  put(rest, std::uint64_t{4000});
-  put(rest, 3.0e-6);
-  put(rest, 17.5);
-  put(rest, std::uint64_t{1});
   const std::string payload = "old state";
-  put(rest, static_cast<std::uint64_t>(payload.size()));
-  rest += payload;
-  const std::filesystem::path file = "checkpoint_format2.bin";
-  std::ofstream(file, std::ios::binary) << sealed(rest);
-  const Checkpoint back = read_checkpoint(file, "hooke/history/sjkr/cdt");
-  CHECK(back.scenario == "name = \"old\"\n");
-  CHECK(back.step == 4000);
-  CHECK(back.lowest_mean_speed == 3.0e-6);
-  CHECK(back.wall_seconds == 17.5);
-  CHECK(back.equilibrium_streak == 1);
-  CHECK(back.builds.empty());
-  CHECK(back.payload == payload);
-
-  // Format 1: no equilibrium count either (read as 0).
-  std::string first;
-  put(first, std::uint32_t{1});
-  put_string(first, version_string);
-  put_string(first, "hooke/history/sjkr/cdt");
-  put_string(first, "name = \"older\"\n");
-  put(first, std::uint64_t{2000});
-  put(first, 4.0e-6);
-  put(first, 8.5);
-  put(first, static_cast<std::uint64_t>(payload.size()));
-  first += payload;
-  std::ofstream(file, std::ios::binary | std::ios::trunc) << sealed(first);
-  const Checkpoint oldest = read_checkpoint(file, "hooke/history/sjkr/cdt");
-  CHECK(oldest.scenario == "name = \"older\"\n");
-  CHECK(oldest.step == 2000);
-  CHECK(oldest.lowest_mean_speed == 4.0e-6);
-  CHECK(oldest.wall_seconds == 8.5);
-  CHECK(oldest.equilibrium_streak == 0);
-  CHECK(oldest.builds.empty());
-  CHECK(oldest.payload == payload);
+  // Their layouts by hand: the fields up to the equilibrium count (format 2; format 1 has none),
+  // then the payload.
+  const auto old_format = [&](std::uint32_t version, std::uint64_t streak) {
+    std::string rest;
+    put(rest, version);
+    put_string(rest, version_string);
+    put_string(rest, "hooke/history/sjkr/cdt");
+    put_string(rest, "name = \"old\"\n");
+    put(rest, std::uint64_t{4000});
+    put(rest, 3.0e-6);
+    put(rest, 17.5);
+    if (version >= 2) put(rest, streak);
+    put(rest, static_cast<std::uint64_t>(payload.size()));
+    return rest + payload;
+  };
+  const std::filesystem::path file = "checkpoint_old_format.bin";
+  for (const std::uint32_t version : {1u, 2u}) {
+    CAPTURE(version);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << sealed(old_format(version, 2));
+    const Checkpoint back = read_checkpoint(file, "hooke/history/sjkr/cdt");
+    CHECK(back.scenario == "name = \"old\"\n");
+    CHECK(back.step == 4000);
+    CHECK(back.lowest_mean_speed == 3.0e-6);
+    CHECK(back.wall_seconds == 17.5);
+    CHECK(back.equilibrium_streak == (version >= 2 ? 2u : 0u));   // format 1: read as 0
+    CHECK(back.builds.empty());
+    CHECK(back.payload == payload);
+  }
 
   // A format this dempack does not know yet is refused by name, not misread.
-  std::string future = rest;
+  std::string future = old_format(2, 0);
   const std::uint32_t v = checkpoint_format_version + 1;
   std::memcpy(future.data(), &v, sizeof v);
   std::ofstream(file, std::ios::binary | std::ios::trunc) << sealed(future);
