@@ -209,6 +209,10 @@ TEST_CASE("forces: the signed histogram has 0 as a bin edge, tensile forces belo
   // Bins are [lo, hi): -1 starts the bin [-1, 0), 0 is compressive (F_n >= 0), 5 closes the last.
   CHECK(h.counts == std::vector<std::size_t>{1, 0, 1, 2, 0, 1, 0, 1});
   CHECK(h.total == 6);
+  // Density: a bin's share over its width (1 N): 2 of 6 samples in [0, 1) N.
+  CHECK(h.density(3) == doctest::Approx(2.0 / 6.0).epsilon(1e-15));
+  CHECK(h.density(1) == 0.0);
+  CHECK(analysis::signed_histogram({}, 5).density(0) == 0.0);
   // Unequal sides: the wider bin of the two serves both, so the range covers both ends, exactly
   // (the width is widened by ulps where its quotient rounded down).
   // -1 and 4 in 4 bins: one bin below 0 (4 x 1/5 rounds to 1), three above, 4/3 wide.

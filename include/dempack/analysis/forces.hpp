@@ -60,6 +60,10 @@ struct Histogram {
   std::size_t total = 0;
   double lo(std::size_t k) const noexcept { return edge(k); }
   double hi(std::size_t k) const noexcept { return edge(k + 1); }
+  /// Bin k's probability density (per newton for forces): its share of the samples over its width.
+  double density(std::size_t k) const noexcept {
+    return total > 0 ? static_cast<double>(counts[k]) / (static_cast<double>(total) * width) : 0.0;
+  }
 
  private:
   double edge(std::size_t k) const noexcept {

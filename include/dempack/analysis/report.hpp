@@ -112,18 +112,18 @@ class CsvFile {
 
 inline json::Value contact_stats_json(const ContactForceSamples& s) {
   const SampleStats normal = stats_of(s.normal), magnitude = stats_of(s.magnitude);
-  const auto [least, most] = std::minmax_element(s.signed_normal.begin(), s.signed_normal.end());
-  const bool any = !s.signed_normal.empty();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const SampleStats signed_normal = stats_of(s.signed_normal);   // its max too; the min needs a pass of its own
+  const double least = s.signed_normal.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                               : *std::min_element(s.signed_normal.begin(), s.signed_normal.end());
   return json::Object{{"contacts", normal.count},
                       {"tensile", s.tensile},
                       {"mean_normal_force_N", normal.mean},
                       {"max_normal_force_N", normal.max},
                       {"mean_force_magnitude_N", magnitude.mean},
                       // Signed (< 0: tensile): the mean is the load the contacts carry on balance.
-                      {"mean_signed_normal_force_N", stats_of(s.signed_normal).mean},
-                      {"min_signed_normal_force_N", any ? *least : nan},
-                      {"max_signed_normal_force_N", any ? *most : nan}};
+                      {"mean_signed_normal_force_N", signed_normal.mean},
+                      {"min_signed_normal_force_N", least},
+                      {"max_signed_normal_force_N", signed_normal.max}};
 }
 
 inline void write_histogram(const std::filesystem::path& path, const std::vector<double>& samples, std::size_t bins) {
@@ -131,9 +131,7 @@ inline void write_histogram(const std::filesystem::path& path, const std::vector
   const double mean = stats_of(samples).mean;
   CsvFile f(path, "f_lo_N,f_hi_N,f_mid_over_mean,count,probability_density_per_N");
   for (std::size_t k = 0; k < h.counts.size(); ++k) {
-    const double density =
-        h.total > 0 ? static_cast<double>(h.counts[k]) / (static_cast<double>(h.total) * h.width) : 0.0;
-    f.row(h.lo(k), h.hi(k), 0.5 * (h.lo(k) + h.hi(k)) / mean, h.counts[k], density);
+    f.row(h.lo(k), h.hi(k), 0.5 * (h.lo(k) + h.hi(k)) / mean, h.counts[k], h.density(k));
   }
   f.write();
 }
@@ -144,9 +142,7 @@ inline void write_signed_histogram(const std::filesystem::path& path, const std:
   const Histogram h = signed_histogram(samples, bins);
   CsvFile f(path, "f_lo_N,f_hi_N,count,probability_density_per_N");
   for (std::size_t k = 0; k < h.counts.size(); ++k) {
-    const double density =
-        h.total > 0 ? static_cast<double>(h.counts[k]) / (static_cast<double>(h.total) * h.width) : 0.0;
-    f.row(h.lo(k), h.hi(k), h.counts[k], density);
+    f.row(h.lo(k), h.hi(k), h.counts[k], h.density(k));
   }
   f.write();
 }
