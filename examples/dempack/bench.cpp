@@ -442,6 +442,7 @@ int run_bench(const std::vector<std::string>& argv) {
   out.set("cohesion", cohesion);
   out.set("threads", threads_used);
   out.set("cpu", cpu_model());
+  out.set("batched_loops", std::string(batched_loops_isa()));   // which instance ran the contacts
   out.set("dempack_version", std::string(version_string));
   out.write(std::cout);
   std::cout << "\n";

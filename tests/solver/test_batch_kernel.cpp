@@ -218,6 +218,10 @@ void check_pairs(const Options& o, std::uint64_t seed) {
     }
     CHECK(bad == 0);
   };
+#if defined(DEMPACK_HAVE_AVX512_LOOPS)
+  if (detail::cpu_has_avx512())
+    compare("AVX-512VL", [](auto&&... a) { return detail::avx512::pair_forces_batched<Model, true>(a...); });
+#endif
 #if defined(DEMPACK_HAVE_AVX2_PACK)
   if (detail::cpu_has_avx2())
     compare("AVX2", [](auto&&... a) { return detail::avx2::pair_forces_batched<Model, true>(a...); });
@@ -342,6 +346,10 @@ void check_walls(const Options& o, std::uint64_t seed) {
                same_bits(rec[k].normal_force, rec_ref[k].normal_force) && rec[k].touching == rec_ref[k].touching);
     CHECK(bad == 0);
   };
+#if defined(DEMPACK_HAVE_AVX512_LOOPS)
+  if (detail::cpu_has_avx512())
+    compare("AVX-512VL", [](auto&&... a) { return detail::avx512::wall_forces_batched<Model, true>(a...); });
+#endif
 #if defined(DEMPACK_HAVE_AVX2_PACK)
   if (detail::cpu_has_avx2())
     compare("AVX2", [](auto&&... a) { return detail::avx2::wall_forces_batched<Model, true>(a...); });
@@ -370,6 +378,9 @@ void check_model(std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("batch kernel: the same bits as each law's scalar evaluate, for every model") {
+#if defined(DEMPACK_HAVE_AVX512_LOOPS)
+  if (!detail::cpu_has_avx512()) MESSAGE("this CPU has no AVX-512VL: the AVX-512VL loops were not compared");
+#endif
 #if defined(DEMPACK_HAVE_AVX2_PACK)
   if (!detail::cpu_has_avx2()) MESSAGE("this CPU has no AVX2: the AVX2 loops were not compared (the portable pack was)");
 #elif defined(DEMPACK_HAVE_PACKS)

@@ -109,8 +109,25 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p, const PairInput
   return tally;
 }
 
+/// The instance of the batched loops that runs a lane model on this CPU: "avx512vl", "avx2",
+/// "portable" (baseline instructions), or "scalar" (no pack type with this compiler or build).
+inline const char* batched_loops_isa() noexcept {
+#if defined(DEMPACK_HAVE_AVX512_LOOPS)
+  if (detail::cpu_has_avx512()) return "avx512vl";
+#endif
+#if defined(DEMPACK_HAVE_AVX2_PACK)
+  if (detail::cpu_has_avx2()) return "avx2";
+#endif
+#if defined(DEMPACK_HAVE_PACKS)
+  return "portable";
+#else
+  return "scalar";
+#endif
+}
+
 /// Phase (a) for pairs [begin, end): four at a time for a lane model (the same
-/// bits as the scalar loop), else one at a time.
+/// bits as the scalar loop; the AVX-512VL, AVX2 or portable instance, the first the CPU runs), else
+/// one at a time.
 template <ContactLaw Model, bool UpdateHistory>
 ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typename Model::Params>& in,
                                  typename Model::History* history, ForceSlot* out, PairRecords record,
@@ -118,6 +135,11 @@ ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typen
                                  std::size_t end) noexcept {
 #if defined(DEMPACK_HAVE_AVX2_PACK)
   if constexpr (detail::batched_model<Model>) {
+#if defined(DEMPACK_HAVE_AVX512_LOOPS)
+    if (detail::cpu_has_avx512())
+      return detail::avx512::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
+                                                                       reset_when_out_of_reach, dt, begin, end);
+#endif
     if (detail::cpu_has_avx2())
       return detail::avx2::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
                                                                      reset_when_out_of_reach, dt, begin, end);
@@ -288,6 +310,11 @@ ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs
                              const Vec3& gravity, double dt, std::size_t begin, std::size_t end) noexcept {
 #if defined(DEMPACK_HAVE_AVX2_PACK)
   if constexpr (detail::batched_model<Model>) {
+#if defined(DEMPACK_HAVE_AVX512_LOOPS)
+    if (detail::cpu_has_avx512())
+      return detail::avx512::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record,
+                                                                       gravity, dt, begin, end);
+#endif
     if (detail::cpu_has_avx2())
       return detail::avx2::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record, gravity,
                                                                      dt, begin, end);
