@@ -98,6 +98,18 @@ add_test(NAME headers_self_contained
 # Some 200 s of compiling, one header after another: started first, it runs beside the others.
 set_tests_properties(headers_self_contained PROPERTIES RESOURCE_LOCK build_tree COST 200)
 
+# The build without pack types (another compiler than GCC or Clang, or DEMPACK_NO_SIMD), where
+# every law runs one contact at a time: example 3 (a whole packing, so the force loop and every law
+# of its model are instantiated) compiles there too.
+add_library(dempack_no_packs_check OBJECT EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/examples/03_pack_in_your_code.cpp)
+target_link_libraries(dempack_no_packs_check PRIVATE dempack::dempack)
+target_compile_definitions(dempack_no_packs_check PRIVATE DEMPACK_NO_SIMD)
+dempack_set_warnings(dempack_no_packs_check)
+add_test(NAME "the library compiles without pack types (DEMPACK_NO_SIMD)"
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target dempack_no_packs_check)
+set_tests_properties("the library compiles without pack types (DEMPACK_NO_SIMD)" PROPERTIES
+                     RESOURCE_LOCK build_tree COST 20)
+
 # Concept diagnostics: each file of tests/diagnostics/ plugs a deliberately broken law straight into
 # ContactModel. Its build must fail, and the compiler's output must carry the library's message
 # naming what is missing (contact/concepts.hpp, check_*), not only the raw concept trace.

@@ -172,6 +172,8 @@ concept RollingLaw = detail::HasParams<L> && std::regular<law_state_t<L, double>
                      detail::RollingEvaluates<L, double>;
 
 #if defined(DEMPACK_HAVE_PACKS)
+/// Whether this build has a pack type to try the lane checks below with.
+inline constexpr bool lane_checks_available = true;
 /// The pack the lane checks below try a law with (any pack type would do: the laws are generic).
 using ProbePack = simd::Pack4<simd::Portable>;
 /// Whether a law can be evaluated a pack of contacts at a time (written over a value type).
@@ -184,6 +186,9 @@ inline constexpr bool lane_cohesion_law = detail::CohesionEvaluates<L, ProbePack
 template <class L>
 inline constexpr bool lane_rolling_law = detail::RollingEvaluates<L, ProbePack>;
 #else
+// No pack type (another compiler, or DEMPACK_NO_SIMD): no law runs a pack at a time, and whether
+// one could cannot be tried. The built-in laws assert their lane form only where it can.
+inline constexpr bool lane_checks_available = false;
 template <class L>
 inline constexpr bool lane_normal_law = false;
 template <class L>

@@ -18,13 +18,14 @@
 //
 // Raw intrinsics live only here. The packs are GCC/Clang vector extensions: in a function
 // compiled for baseline x86-64 they are two SSE2 halves, in one compiled for AVX2 (the force
-// loop's AVX2 instance, picked at run time) one 256-bit register. Only sqrt and the lane-mask bits
-// need the ISA by name; the Isa tag picks them.
+// loop's AVX2 and AVX-512VL instances, picked at run time; the second is the same 4-lane pack with
+// 32 registers instead of 16) one 256-bit register. Only sqrt and the lane-mask bits need the ISA
+// by name; the Isa tag picks them.
 //
 // A pack never crosses a call between code compiled for different ISAs: a law compiled for
 // baseline x86-64 returns a pack in memory, the AVX2 loop would expect it in a register. The
 // batched loops are therefore flattened (every call in them inlined, the laws included, whether
-// or not they are marked DEMPACK_LANES_INLINE), the AVX2 loop exists only in optimised builds
+// or not they are marked DEMPACK_LANES_INLINE), the AVX2 loops exist only in optimised builds
 // (flatten needs the inliner), and the few AVX2 helpers below take their arguments by reference.
 #include <algorithm>
 #include <cmath>

@@ -109,20 +109,40 @@ ContactTally compute_pair_forces_scalar(const ParticleSystem& p, const PairInput
   return tally;
 }
 
-/// The instance of the batched loops that runs a lane model on this CPU: "avx512vl", "avx2",
-/// "portable" (baseline instructions), or "scalar" (no pack type with this compiler or build).
-inline const char* batched_loops_isa() noexcept {
+namespace detail {
+/// The instances of the batched loops a build can hold.
+enum class BatchedIsa { avx512vl, avx2, portable, scalar };
+
+/// The instance that runs a lane model on this CPU: the first of AVX-512VL, AVX2, portable that
+/// this build holds and the CPU runs. The order is written only here. Optimised x86 builds hold
+/// the AVX2 (and AVX-512VL) instances but not the portable one, which would cost another
+/// instantiation of the flattened loops for CPUs older than AVX2: those run the scalar loop.
+inline BatchedIsa batched_isa() noexcept {
 #if defined(DEMPACK_HAVE_AVX512_LOOPS)
-  if (detail::cpu_has_avx512()) return "avx512vl";
+  if (cpu_has_avx512()) return BatchedIsa::avx512vl;
 #endif
 #if defined(DEMPACK_HAVE_AVX2_PACK)
-  if (detail::cpu_has_avx2()) return "avx2";
-#endif
-#if defined(DEMPACK_HAVE_PACKS)
-  return "portable";
+  if (cpu_has_avx2()) return BatchedIsa::avx2;
+  return BatchedIsa::scalar;
+#elif defined(DEMPACK_HAVE_PACKS)
+  return BatchedIsa::portable;
 #else
-  return "scalar";
+  return BatchedIsa::scalar;
 #endif
+}
+}  // namespace detail
+
+/// The instance of the batched loops that runs a lane model on this CPU: "avx512vl", "avx2",
+/// "portable" (baseline instructions), or "scalar" (one contact at a time: no pack type with this
+/// compiler or build, or an x86 CPU without AVX2 in an optimised build).
+inline const char* batched_loops_isa() noexcept {
+  switch (detail::batched_isa()) {
+    case detail::BatchedIsa::avx512vl: return "avx512vl";
+    case detail::BatchedIsa::avx2: return "avx2";
+    case detail::BatchedIsa::portable: return "portable";
+    case detail::BatchedIsa::scalar: break;
+  }
+  return "scalar";
 }
 
 /// Phase (a) for pairs [begin, end): four at a time for a lane model (the same
@@ -133,21 +153,26 @@ ContactTally compute_pair_forces(const ParticleSystem& p, const PairInputs<typen
                                  typename Model::History* history, ForceSlot* out, PairRecords record,
                                  std::uint8_t* active, bool reset_when_out_of_reach, double dt, std::size_t begin,
                                  std::size_t end) noexcept {
-#if defined(DEMPACK_HAVE_AVX2_PACK)
+#if defined(DEMPACK_HAVE_PACKS)
   if constexpr (detail::batched_model<Model>) {
+    switch (detail::batched_isa()) {
 #if defined(DEMPACK_HAVE_AVX512_LOOPS)
-    if (detail::cpu_has_avx512())
-      return detail::avx512::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
-                                                                       reset_when_out_of_reach, dt, begin, end);
+      case detail::BatchedIsa::avx512vl:
+        return detail::avx512::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
+                                                                         reset_when_out_of_reach, dt, begin, end);
 #endif
-    if (detail::cpu_has_avx2())
-      return detail::avx2::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
-                                                                     reset_when_out_of_reach, dt, begin, end);
-  }
-#elif defined(DEMPACK_HAVE_PACKS)
-  if constexpr (detail::batched_model<Model>)
-    return detail::portable::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
+#if defined(DEMPACK_HAVE_AVX2_PACK)
+      case detail::BatchedIsa::avx2:
+        return detail::avx2::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
                                                                        reset_when_out_of_reach, dt, begin, end);
+#else
+      case detail::BatchedIsa::portable:
+        return detail::portable::pair_forces_batched<Model, UpdateHistory>(p, in, history, out, record, active,
+                                                                           reset_when_out_of_reach, dt, begin, end);
+#endif
+      default: break;
+    }
+  }
 #endif
   return compute_pair_forces_scalar<Model, UpdateHistory>(p, in, history, out, record, active,
                                                           reset_when_out_of_reach, dt, begin, end);
@@ -308,21 +333,26 @@ template <ContactLaw Model, bool UpdateHistory>
 ContactTally add_wall_forces(ParticleSystem& p, const Box& box, const WallInputs<typename Model::Params>& in,
                              typename Model::History* history, std::uint8_t* touched, WallRecords record,
                              const Vec3& gravity, double dt, std::size_t begin, std::size_t end) noexcept {
-#if defined(DEMPACK_HAVE_AVX2_PACK)
+#if defined(DEMPACK_HAVE_PACKS)
   if constexpr (detail::batched_model<Model>) {
+    switch (detail::batched_isa()) {
 #if defined(DEMPACK_HAVE_AVX512_LOOPS)
-    if (detail::cpu_has_avx512())
-      return detail::avx512::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record,
-                                                                       gravity, dt, begin, end);
+      case detail::BatchedIsa::avx512vl:
+        return detail::avx512::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record,
+                                                                         gravity, dt, begin, end);
 #endif
-    if (detail::cpu_has_avx2())
-      return detail::avx2::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record, gravity,
-                                                                     dt, begin, end);
-  }
-#elif defined(DEMPACK_HAVE_PACKS)
-  if constexpr (detail::batched_model<Model>)
-    return detail::portable::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record,
+#if defined(DEMPACK_HAVE_AVX2_PACK)
+      case detail::BatchedIsa::avx2:
+        return detail::avx2::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record,
                                                                        gravity, dt, begin, end);
+#else
+      case detail::BatchedIsa::portable:
+        return detail::portable::wall_forces_batched<Model, UpdateHistory>(p, box, in, history, touched, record,
+                                                                           gravity, dt, begin, end);
+#endif
+      default: break;
+    }
+  }
 #endif
   return add_wall_forces_scalar<Model, UpdateHistory>(p, box, in, history, touched, record, gravity, dt, begin,
                                                       end);

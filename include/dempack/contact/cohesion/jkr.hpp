@@ -155,6 +155,6 @@ struct Jkr {
   }
 };
 
-static_assert(check_cohesion_law<Jkr>() && lane_cohesion_law<Jkr>);
+static_assert(check_cohesion_law<Jkr>() && (lane_cohesion_law<Jkr> || !lane_checks_available));
 
 }  // namespace dempack

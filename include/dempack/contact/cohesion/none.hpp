@@ -21,6 +21,6 @@ struct NoCohesion {
   static double pull_off_force(const Params&, double, double) noexcept { return 0.0; }
 };
 
-static_assert(check_cohesion_law<NoCohesion>() && lane_cohesion_law<NoCohesion>);
+static_assert(check_cohesion_law<NoCohesion>() && (lane_cohesion_law<NoCohesion> || !lane_checks_available));
 
 }  // namespace dempack

@@ -57,6 +57,6 @@ struct SimplifiedJkr {
   static double pull_off_force(const Params&, double, double) noexcept { return 0.0; }
 };
 
-static_assert(check_cohesion_law<SimplifiedJkr>() && lane_cohesion_law<SimplifiedJkr>);
+static_assert(check_cohesion_law<SimplifiedJkr>() && (lane_cohesion_law<SimplifiedJkr> || !lane_checks_available));
 
 }  // namespace dempack

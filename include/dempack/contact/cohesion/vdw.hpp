@@ -70,6 +70,6 @@ struct VanDerWaals {
   }
 };
 
-static_assert(check_cohesion_law<VanDerWaals>() && lane_cohesion_law<VanDerWaals>);
+static_assert(check_cohesion_law<VanDerWaals>() && (lane_cohesion_law<VanDerWaals> || !lane_checks_available));
 
 }  // namespace dempack

@@ -54,6 +54,6 @@ struct Hertz {
   }
 };
 
-static_assert(check_normal_law<Hertz>() && lane_normal_law<Hertz>);
+static_assert(check_normal_law<Hertz>() && (lane_normal_law<Hertz> || !lane_checks_available));
 
 }  // namespace dempack

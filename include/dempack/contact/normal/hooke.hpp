@@ -65,6 +65,6 @@ struct Hooke {
   }
 };
 
-static_assert(check_normal_law<Hooke>() && lane_normal_law<Hooke>);
+static_assert(check_normal_law<Hooke>() && (lane_normal_law<Hooke> || !lane_checks_available));
 
 }  // namespace dempack

@@ -41,6 +41,6 @@ struct RollingCdt {
   }
 };
 
-static_assert(check_rolling_law<RollingCdt>() && lane_rolling_law<RollingCdt>);
+static_assert(check_rolling_law<RollingCdt>() && (lane_rolling_law<RollingCdt> || !lane_checks_available));
 
 }  // namespace dempack

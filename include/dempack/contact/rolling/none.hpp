@@ -22,6 +22,6 @@ struct NoRolling {
   }
 };
 
-static_assert(check_rolling_law<NoRolling>() && lane_rolling_law<NoRolling>);
+static_assert(check_rolling_law<NoRolling>() && (lane_rolling_law<NoRolling> || !lane_checks_available));
 
 }  // namespace dempack

@@ -53,6 +53,6 @@ struct TangentialHistory {
   }
 };
 
-static_assert(check_tangential_law<TangentialHistory>() && lane_tangential_law<TangentialHistory>);
+static_assert(check_tangential_law<TangentialHistory>() && (lane_tangential_law<TangentialHistory> || !lane_checks_available));
 
 }  // namespace dempack

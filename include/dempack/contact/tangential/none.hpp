@@ -23,6 +23,6 @@ struct NoTangential {
   }
 };
 
-static_assert(check_tangential_law<NoTangential>() && lane_tangential_law<NoTangential>);
+static_assert(check_tangential_law<NoTangential>() && (lane_tangential_law<NoTangential> || !lane_checks_available));
 
 }  // namespace dempack
