@@ -304,8 +304,15 @@ TEST_CASE("study --quick on a 12-scenario subset writes every table and figure")
   const auto results = read_csv(dir / "results.csv");
   CHECK(results.size() == 60);
   int finished = 0;
-  for (const auto& row : results) finished += row.at("status") == "finished";
+  for (const auto& row : results) {
+    finished += row.at("status") == "finished";
+    // Each run's coordination criterion, from its summary.json (the default f = 1.01).
+    CHECK(row.at("contact_factor") == (row.at("status") == "finished" ? "1.01" : ""));
+  }
   CHECK(finished == 12);
+  CHECK(read_text((dir / "definitions.csv").string()).find("1.01 in every finished run") != std::string::npos);
+  CHECK(read_text((dir / "tables.md").string()).find("Contact factor f of the coordination numbers: 1.01") !=
+        std::string::npos);
   CHECK(read_csv(dir / "curves_rdf.csv").size() > 12 * 100);
   CHECK(read_csv(dir / "curves_force.csv").size() > 12);
   CHECK(read_text((dir / "study_info.csv").string()).find("not the paper's physics") != std::string::npos);

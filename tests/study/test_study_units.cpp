@@ -115,6 +115,22 @@ TEST_CASE("the report names the finished runs analysed by an older dempack") {
   CHECK(dempack::study::detail::older_analyses(runs, records).empty());
 }
 
+TEST_CASE("the report says which contact factor the coordination numbers used") {
+  using dempack::study::RunRecord;
+  using dempack::study::detail::contact_factor_used;
+  std::vector<std::optional<RunRecord>> records(4);
+  CHECK(contact_factor_used(records) == "no finished run records it (the default is 1.01)");
+  records[0] = RunRecord{};   // an older summary without analysis.options.contact_factor
+  records[1] = RunRecord{};
+  records[1]->contact_factor = 1.01;
+  records[2] = RunRecord{};
+  records[2]->contact_factor = 1.01;
+  CHECK(contact_factor_used(records) == "1.01 in every finished run that records it");
+  records[3] = RunRecord{};
+  records[3]->contact_factor = 1.05;
+  CHECK(contact_factor_used(records) == "not the same in every run (1.01, 1.05): results.csv gives each run's");
+}
+
 TEST_CASE("the older-analyses warning names five runs and counts the rest") {
   const auto runs = Study::paper_grid().runs();
   std::vector<std::optional<dempack::study::RunRecord>> records(runs.size());

@@ -52,7 +52,7 @@ inline const std::vector<Quantity>& quantities() {
        "(the paper's Tables 2-5)"},
       {"coordination_number", {"paper_comparable", "coordination_number"},
        "mean number of particle-particle contacts per particle, all particles, contact when the centre distance is "
-       "below 1.01 (r_i + r_j) (the paper's Tables 2-5)"},
+       "below f (r_i + r_j), f the contact factor (the paper's 1.01; the report says which f its runs used) (the paper's Tables 2-5)"},
       {"mean_net_force_N", {"paper_comparable", "mean_net_force_per_particle_N"},
        "mean over particles of |sum of the contact forces on the particle| (gravity excluded), N (the paper's "
        "Tables 6-7)"},
@@ -64,7 +64,7 @@ inline const std::vector<Quantity>& quantities() {
        "the ordered floor layer; summary.json gives the margins used: porosity.bulk.margin_m)"},
       {"porosity_top", {"porosity", "top", "porosity"}, "1 - V_solid / (A h_top), h_top the highest sphere top"},
       {"coordination_with_walls", {"coordination", "mean_with_walls"},
-       "mean contacts per particle counting wall contacts (centre-wall distance below 1.01 r_i)"},
+       "mean contacts per particle counting wall contacts (centre-wall distance below f r_i, f the contact factor)"},
       {"coordination_without_rattlers", {"coordination", "mean_without_rattlers"},
        "mean particle-particle contacts over the particles that are not rattlers (a rattler has fewer than two); "
        "their contacts with rattlers still count"},
@@ -86,6 +86,7 @@ struct RunRecord {
   std::string state_checksum;
   double particles = NAN, steps = NAN, simulated_time = NAN, wall_seconds = NAN, final_mean_speed = NAN;
   int analysis_version = 1;                          ///< analysis::analysis_version of the run's analysis
+  double contact_factor = NAN;                       ///< the coordination criterion's f (analysis.contact_factor)
   std::vector<double> values;                        ///< parallel to quantities()
   std::vector<std::pair<double, double>> rdf;        ///< r / d, g
   std::vector<ForceBin> forces;
@@ -213,6 +214,8 @@ inline std::optional<RunRecord> read_run(const fs::path& dir) {
   if (const json::Value* c = s.find("state_checksum"); c && c->is_string()) r.state_checksum = c->string();
   if (const json::Value* v = analysis->find("version"); v && v->is_number())
     r.analysis_version = static_cast<int>(v->number());
+  if (const json::Value* v = analysis->find_path({"options", "contact_factor"}); v && v->is_number())
+    r.contact_factor = v->number();
   for (const Quantity& q : quantities()) {
     const json::Value* v = analysis->find_path(q.path);
     r.values.push_back(v && v->is_number() ? v->number() : NAN);
@@ -356,13 +359,29 @@ inline void write_info(const Study& s, std::size_t runs, std::size_t finished, c
   f.row({"finished", std::to_string(finished)});
 }
 
-inline void write_axes(const Study& s, const fs::path& dir) {
+/// The contact factor f of the coordination criteria in the finished runs, in words: a study may
+/// set analysis.contact_factor, so the definitions say which f the numbers used.
+inline std::string contact_factor_used(const std::vector<std::optional<RunRecord>>& records) {
+  std::vector<double> f;
+  for (const auto& r : records)
+    if (r && std::isfinite(r->contact_factor) && std::find(f.begin(), f.end(), r->contact_factor) == f.end())
+      f.push_back(r->contact_factor);
+  std::sort(f.begin(), f.end());
+  if (f.empty()) return "no finished run records it (the default is 1.01)";
+  if (f.size() == 1) return num(f[0]) + " in every finished run that records it";
+  std::string list;
+  for (double v : f) list += (list.empty() ? "" : ", ") + num(v);
+  return "not the same in every run (" + list + "): results.csv gives each run's";
+}
+
+inline void write_axes(const Study& s, const std::vector<std::optional<RunRecord>>& records, const fs::path& dir) {
   CsvOut f(dir / "axes.csv", "axis,position,label,numeric_value,paper_label");
   for (const auto& a : s.axes)
     for (std::size_t k = 0; k < a.values.size(); ++k)
       f.row({a.name, std::to_string(k), a.values[k].label, num(a.values[k].numeric), a.values[k].paper});
   CsvOut d(dir / "definitions.csv", "quantity,definition");
   for (const Quantity& q : quantities()) d.row({std::string(q.name), std::string(q.definition)});
+  d.row({"contact_factor", "f of the coordination criteria (analysis.contact_factor): " + contact_factor_used(records)});
 }
 
 inline void write_results(const Study& s, const std::vector<StudyRun>& runs,
@@ -371,6 +390,7 @@ inline void write_results(const Study& s, const std::vector<StudyRun>& runs,
                   "wall_seconds,final_mean_speed_m_s,state_checksum";
   for (const Quantity& q : quantities()) h.append(",").append(q.name);
   h.append(",analysis_version");   // which runs an older analysis leaves out of a quantity
+  h.append(",contact_factor");
   CsvOut f(dir / "results.csv", h);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     std::vector<std::string> row = {runs[k].folder};
@@ -386,6 +406,7 @@ inline void write_results(const Study& s, const std::vector<StudyRun>& runs,
     row.push_back(r ? r->state_checksum : "");
     for (std::size_t q = 0; q < quantities().size(); ++q) row.push_back(r ? num(r->values[q]) : "");
     row.push_back(r ? std::to_string(r->analysis_version) : "");
+    row.push_back(r ? num(r->contact_factor) : "");
     f.row(row);
   }
 }
@@ -716,7 +737,7 @@ inline std::string write_report(const Study& s, const std::vector<StudyRun>& run
   for (const auto& r : records) finished += r.has_value();
   const std::vector<Cell> cells = make_cells(s, runs, records);
   detail::write_info(s, runs.size(), finished, dir);
-  detail::write_axes(s, dir);
+  detail::write_axes(s, records, dir);
   detail::write_results(s, runs, records, dir);
   detail::write_cells(s, cells, dir);
   detail::write_curves(s, runs, records, dir);
@@ -735,6 +756,7 @@ inline std::string write_report(const Study& s, const std::vector<StudyRun>& run
                             "quantity do not measure its spread"
                           : "")
      << ".\n";
+  md << "\nContact factor f of the coordination numbers: " << detail::contact_factor_used(records) << ".\n";
   const std::string older = detail::older_analyses(runs, records);
   if (!older.empty()) md << "\n**" << older << "**\n";
   if (const std::string stops = detail::stop_reasons(runs, records); !stops.empty()) md << "\n" << stops << "\n";
