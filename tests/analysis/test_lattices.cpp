@@ -109,6 +109,7 @@ TEST_CASE("lattices: bulk solid fraction in the interior box is the lattice's wi
     CHECK(!por.bulk.shrunk);
     CHECK(std::abs(por.bulk.solid_fraction - expected) < 0.002 * expected);
     CHECK(por.bulk.porosity == doctest::Approx(1 - por.bulk.solid_fraction).epsilon(1e-15));
+    CHECK(por.bed.surface_z == por.bulk.surface_z);   // the bed and its bulk box: one surface
   }
 }
 

@@ -170,3 +170,28 @@ TEST_CASE("Hertz impact of unequal spheres, 75 and 120 um: R* and m* of the pair
     }
   }
 }
+
+TEST_CASE("an impact's results do not depend on the start gap (the spheres are followed by id, whatever their order)") {
+  // A gap of 3 R makes the set-up span more than two cells: the solver then stores j (at lower x)
+  // first. Restitution, rebound spin and tangential restitution must be those of a short gap, up
+  // to the time step's resolution of the contact (the two start at other phases of a step).
+  const double steps = 1000, resolution = 1 / steps;
+  for (const double angle : {0.0, 0.5}) {
+    CAPTURE(angle);
+    ImpactSetup near = head_on(0.1, 0.75, false, steps);
+    near.angle = angle;
+    ImpactSetup far = near;
+    far.start_gap = 3 * near.radius;
+    const ImpactResult a = run_impact<HertzModel>(near), b = run_impact<HertzModel>(far);
+    REQUIRE(a.separated);
+    REQUIRE(b.separated);
+    CHECK(a.restitution == doctest::Approx(0.75).epsilon(0.01));
+    CHECK(b.restitution == doctest::Approx(a.restitution).epsilon(resolution));
+    CHECK(b.contact_duration == doctest::Approx(a.contact_duration).epsilon(resolution));
+    if (angle > 0) {
+      CHECK(a.rebound_omega != 0);
+      CHECK(b.rebound_omega == doctest::Approx(a.rebound_omega).epsilon(resolution));
+      CHECK(b.tangential_restitution == doctest::Approx(a.tangential_restitution).epsilon(resolution));
+    }
+  }
+}

@@ -138,6 +138,21 @@ TEST_CASE("bad set-up input is refused with an InputError naming the field") {
   outside.position[1].z() = 1.2e-3;
   CHECK(message(good, outside, 0, box) ==
         "particle id 1 position z = 0.0012: centre outside the box [0, 0.001] m");
+  // Two spheres at one centre (a line repeated in a packing file): refused, naming both ids.
+  ParticleSystem same = p;
+  same.position[1] = same.position[0];
+  CHECK(message(good, same, 0, box) ==
+        "particle ids 0 and 1 centre distance = 0: must be > 0 (two spheres at the same centre)");
+  // The integrator's inverse mass must be the laws' mass; an inertia only positive.
+  ParticleSystem wrong_inverse = p;
+  wrong_inverse.inv_mass[1] *= 2;
+  CHECK(message(good, wrong_inverse, 0, box).find("particle id 1 inv_mass") == 0);
+  ParticleSystem no_inertia = p;
+  no_inertia.inv_inertia[0] = 0;
+  CHECK(message(good, no_inertia, 0, box).find("particle id 0 inv_inertia = 0: must be > 0") == 0);
+  ParticleSystem hollow = p;   // another inertia than a solid sphere's: accepted
+  hollow.inv_inertia[0] *= 0.6;
+  CHECK(message(good, hollow, 0, box).empty());
 }
 
 namespace {

@@ -219,10 +219,12 @@ inline Porosity porosity(const Packing& p, double margin, double profile_bin, do
   // settles (two or three passes; a fixed cap keeps the result a pure function of the input).
   BulkPorosity bulk = bulk_porosity(p, margin, bed.top_z);
   double surface = surface_height(out.profile, 0.5 * bulk.solid_fraction);
-  for (int pass = 0; pass < 8; ++pass) {
+  // At the cap the surface stays the one the last bulk box was cut at, so that the bed and the
+  // bulk porosity describe the same surface.
+  for (int pass = 0;; ++pass) {
     bulk = bulk_porosity(p, margin, surface);
     const double next = surface_height(out.profile, 0.5 * bulk.solid_fraction);
-    if (next == surface) break;
+    if (next == surface || pass == 7) break;
     surface = next;
   }
   out.bulk = bulk;

@@ -107,19 +107,30 @@ ImpactResult run_impact(const ImpactSetup& s) {
   cfg.options = s.options;
   Simulation<Model> sim({s.material}, 0, std::move(ps), box, cfg);
 
+  // Sphere i (id 0) and j (id 1) by id: the simulation orders its particles by cell, and with a
+  // start gap of more than about one cell edge j (at lower x) comes first.
+  const auto at = [](const ParticleSystem& p, std::uint32_t id) -> std::size_t {
+    return p.size() > 1 && p.id[1] == id ? 1 : 0;
+  };
   const auto overlap = [&](const ParticleSystem& p) {
-    return s.wall ? r - p.position[0].x() : r + rj - (p.position[0] - p.position[1]).norm();
+    const std::size_t i = at(p, 0), j = at(p, 1);
+    return s.wall ? r - p.position[i].x() : r + rj - (p.position[i] - p.position[j]).norm();
   };
   const auto rel_velocity = [&](const ParticleSystem& p) -> Vec3 {
-    return s.wall ? Vec3(p.velocity[0]) : Vec3(p.velocity[0] - p.velocity[1]);
+    const std::size_t i = at(p, 0), j = at(p, 1);
+    return s.wall ? Vec3(p.velocity[i]) : Vec3(p.velocity[i] - p.velocity[j]);
   };
   const auto normal_of = [&](const ParticleSystem& p) -> Vec3 {
-    return s.wall ? Vec3(1, 0, 0) : Vec3((p.position[0] - p.position[1]).normalized());
+    const std::size_t i = at(p, 0), j = at(p, 1);
+    return s.wall ? Vec3(1, 0, 0) : Vec3((p.position[i] - p.position[j]).normalized());
   };
-  // Slip velocity of the contact point, i relative to j (or the wall), along z.
-  const auto slip_z = [&](const ParticleSystem& p) {
-    const Vec3 n = normal_of(p);
-    Vec3 w = s.wall ? Vec3(r * p.omega[0]) : Vec3(r * p.omega[0] + rj * p.omega[1]);
+  // Slip velocity of the contact point, i relative to j (or the wall), along z, in the contact
+  // plane of normal n: the impact's (the x axis by construction before it, the line of centres at
+  // first touch after it), not the line of centres of the moment, which a long approach at an
+  // angle tilts.
+  const auto slip_z = [&](const ParticleSystem& p, const Vec3& n) {
+    const std::size_t i = at(p, 0), j = at(p, 1);
+    Vec3 w = s.wall ? Vec3(r * p.omega[i]) : Vec3(r * p.omega[i] + rj * p.omega[j]);
     const Vec3 vr = rel_velocity(p);
     return (vr - vr.dot(n) * n - w.cross(n)).z();
   };
@@ -127,7 +138,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   ImpactResult out;
   out.energy_before = detail::kinetic_energy(sim.particles());
   const double vn_before = rel_velocity(sim.particles()).dot(Vec3(1, 0, 0));
-  const double slip_before = slip_z(sim.particles());
+  const double slip_before = slip_z(sim.particles(), Vec3(1, 0, 0));
 
   // Upper bound on the run: the time to touch, many times a Hooke or Hertz contact, then the time
   // to leave the cohesion range at a tenth of the impact speed.
@@ -192,8 +203,8 @@ ImpactResult run_impact(const ImpactSetup& s) {
   out.energy_after = detail::kinetic_energy(p);
   const double vn_after = rel_velocity(p).dot(impact_normal);
   out.restitution = out.separated ? -vn_after / vn_before : 0.0;
-  out.tangential_restitution = slip_before != 0 ? -slip_z(p) / slip_before : std::nan("");
-  out.rebound_omega = p.omega[0].y();
+  out.tangential_restitution = slip_before != 0 ? -slip_z(p, impact_normal) / slip_before : std::nan("");
+  out.rebound_omega = p.omega[at(p, 0)].y();
   return out;
 }
 

@@ -129,6 +129,7 @@ class Simulation {
     if (config_.skin == 0) config_.skin = default_skin_fraction * min_radius();
     reset_per_particle_state();
     rebuild_now();
+    refuse_coincident_centres();
     evaluate_initial_forces();
   }
 
@@ -465,6 +466,12 @@ class Simulation {
       require(p.material[q] < materials_.size(), who + " material", p.material[q], "is not an index into the materials");
       require(p.radius[q] > 0 && std::isfinite(p.radius[q]), who + " radius", p.radius[q], "must be > 0");
       require(p.mass[q] > 0 && std::isfinite(p.mass[q]), who + " mass", p.mass[q], "must be > 0");
+      // The laws use the mass, the integrator its inverse: they must be the same mass. (Any
+      // positive inertia is accepted: a hollow or coated sphere has its own.)
+      require(std::isfinite(p.inv_mass[q]) && std::abs(p.inv_mass[q] * p.mass[q] - 1) <= 1e-12, who + " inv_mass",
+              p.inv_mass[q], "must be 1 / mass (" + format_value(1 / p.mass[q]) + " 1/kg)");
+      require(p.inv_inertia[q] > 0 && std::isfinite(p.inv_inertia[q]), who + " inv_inertia", p.inv_inertia[q],
+              "must be > 0");
       require(p.position[q].allFinite(), who + " position", p.position[q].norm(), "must be finite");
       box_.require_inside(who, p.position[q], " m");
       require(p.velocity[q].allFinite() && p.omega[q].allFinite(), who + " velocity", p.velocity[q].norm(),
@@ -484,6 +491,20 @@ class Simulation {
                 "cannot be combined with a cohesion law that defines the contact (JKR): its normal force is "
                 "the JKR law's, with no elastic and damping parts to clamp");
       }
+    }
+  }
+
+  /// Two spheres at one centre have no line of centres: every force on them would be NaN, and the
+  /// run would stop a step later on a "diverged" position. Overlap is allowed (a dense bed's
+  /// restart), this is not. Any such pair is within reach, so it is in the list just built.
+  void refuse_coincident_centres() const {
+    const auto& p = particles_;
+    for (std::size_t k = 0; k < list_.size(); ++k) {
+      const std::uint32_t a = list_.i()[k], b = list_.j()[k];
+      const double d2 = (p.position[a] - p.position[b]).squaredNorm();
+      require(d2 > 0, "particle ids " + std::to_string(std::min(p.id[a], p.id[b])) + " and " +
+                          std::to_string(std::max(p.id[a], p.id[b])) + " centre distance",
+              std::sqrt(d2), "must be > 0 (two spheres at the same centre)");
     }
   }
 
