@@ -422,3 +422,27 @@ TEST_CASE("a model with a user's own law runs the scalar loops, with the same bi
   CHECK(test::bitwise_equal_states(a.particles(), b.particles()));
   CHECK(a.state_checksum() == b.state_checksum());
 }
+
+TEST_CASE("Eigen's Vec3 dot and squaredNorm add (x + y) + z, as the packs do") {
+  // The scalar laws take dot products from Eigen, the packs from PackVec3 ((x x + y y) + z z).
+  // Eigen's order depends on how it vectorises: with SSE2's two-double packets (every x86-64
+  // build) it is (x + y) + z; without vectorisation (EIGEN_DONT_VECTORIZE, targets without a
+  // double packet) x + (y + z), and the batched loops would no longer give the scalar bits.
+  // Sums of three terms of very different sizes tell the two orders apart.
+  std::uint64_t state = 12345;
+  const auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+  };
+  int differ_from_other_order = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const Vec3 a(next(), next() * 1e-3, next() * 1e-6), b(next(), next(), next());
+    const double ours = (a.x() * b.x() + a.y() * b.y()) + a.z() * b.z();
+    const double other = a.x() * b.x() + (a.y() * b.y() + a.z() * b.z());
+    differ_from_other_order += ours != other;
+    REQUIRE(std::bit_cast<std::uint64_t>(a.dot(b)) == std::bit_cast<std::uint64_t>(ours));
+    REQUIRE(std::bit_cast<std::uint64_t>(a.squaredNorm()) ==
+            std::bit_cast<std::uint64_t>((a.x() * a.x() + a.y() * a.y()) + a.z() * a.z()));
+  }
+  CHECK(differ_from_other_order > 0);   // the vectors do tell the orders apart
+}
