@@ -74,7 +74,9 @@ struct SimulationConfig {
   /// Verlet skin, m: pairs are listed up to (R_i + R_j + model range + skin). 0 = automatic,
   /// default_skin_fraction * the smallest radius. The constructor stores the skin in use here.
   double skin = 0;
-  /// Rebuild the neighbour list at every step. Slower, same results (tests use it).
+  /// Rebuild the neighbour list at every step. Slower, the same state (tests use it). Sums over
+  /// the particles in storage order (stop.hpp's motion_stats and equilibrium) follow the order of
+  /// the last rebuild and may differ in their last bit.
   bool rebuild_every_step = false;
   /// With several threads, the threads' blocks of particles are moved every this many steps
   /// towards equal work time per thread (detail::BlockSplit); 0 = equal blocks. Same results.
