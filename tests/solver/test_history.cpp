@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <cstdint>
 #include <vector>
@@ -268,6 +269,19 @@ TEST_CASE("a sphere driven through a wall stops the run at the next rebuild, nam
   }
   CHECK(what == "particle id 1 left the box in step 11: its centre z = -0.0001 m is beyond the wall at 0 m "
                 "(the run diverged; try a smaller dt)");
+  // That step had begun: the simulation neither runs on nor saves a state half-way through it.
+  std::ostringstream blob;
+  CHECK_THROWS_AS(sim.write_state(blob), std::logic_error);
+  CHECK_THROWS_AS(sim.run(1), std::logic_error);
+  // A saved state makes it whole again.
+  Simulation<HertzModel> good = two_spheres_at_rest();
+  std::stringstream saved;
+  good.write_state(saved);
+  sim.read_state(saved);
+  CHECK(sim.state_checksum() == good.state_checksum());
+  sim.run(5);
+  good.run(5);
+  CHECK(sim.state_checksum() == good.state_checksum());
 }
 
 TEST_CASE("a vdW cut-off factor that would leave touching pairs unlisted is refused by the solver") {

@@ -140,6 +140,7 @@ class Simulation {
 
   /// Advances n steps (one OpenMP parallel region for all of them).
   void run(std::uint64_t n) {
+    refuse_if_failed("run");
     if (n == 0) return;
     const std::size_t np = particles_.size();
     const int team = detail::max_threads();
@@ -302,7 +303,12 @@ class Simulation {
     } else {
       team_body(0, 1);
     }
-    if (error) std::rethrow_exception(error);
+    if (error) {
+      // The step that threw had begun (half kick and drift done, not counted): nothing consistent
+      // is left to continue from or to save.
+      failed_ = true;
+      std::rethrow_exception(error);
+    }
     collect_tally(slots_);
   }
 
@@ -352,6 +358,7 @@ class Simulation {
   /// history. read_state() of it gives a run bitwise identical to the uninterrupted one (same
   /// materials, box and configuration; the skin comes from the blob).
   void write_state(std::ostream& os) const {
+    refuse_if_failed("write_state");
     write_simulation_state<History>(os, {steps_, diagnostics_.neighbor_rebuilds, list_skin_, diagnostics_.contacts,
                                          particles_, trigger_.reference(), wall_touched_, wall_history_, list_,
                                          history_});
@@ -379,6 +386,7 @@ class Simulation {
     trigger_.reset(s.reference, list_skin_);
     refresh_wall_candidates(s.reference);
     record_contacts_of_restored_state();
+    failed_ = false;   // a whole state again
   }
 
   /// FNV-1a (64 bit) of the bytes (little endian) of every position, velocity and angular
@@ -508,6 +516,14 @@ class Simulation {
                           std::to_string(std::max(p.id[a], p.id[b])) + " centre distance",
               std::sqrt(d2), "must be > 0 (two spheres at the same centre)");
     }
+  }
+
+  /// After a step threw (a particle left the box, a position became NaN), the state is half a
+  /// step on: running on or saving it would resume a run that never was. read_state() restores one.
+  void refuse_if_failed(const char* what) const {
+    if (failed_)
+      throw std::logic_error(std::string("Simulation::") + what + ": an earlier step of this simulation failed and "
+                             "left its state half-way through that step; read_state() a saved state first");
   }
 
   double min_radius() const {
@@ -771,6 +787,7 @@ class Simulation {
   SimulationDiagnostics diagnostics_;
   std::uint64_t steps_ = 0;
   bool rebuild_requested_ = false;
+  bool failed_ = false;   ///< a step threw: see refuse_if_failed
 };
 
 }  // namespace dempack
