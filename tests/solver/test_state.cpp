@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -102,6 +103,24 @@ TEST_CASE("read_state refuses a damaged or foreign blob and leaves the simulatio
     std::stringstream foreign;
     other.write_state(foreign);
     CHECK_THROWS_AS(sim.read_state(foreign), std::runtime_error);
+  }
+  SUBCASE("a particle count that the rest of the blob cannot hold: refused before allocating for it") {
+    std::string damaged = bytes;
+    // After the 8-byte magic, four 32-bit header words and the step and rebuild counts: the
+    // particle count (solver/state_io.hpp).
+    const std::size_t count_at = 8 + 4 * sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t);
+    std::uint64_t n = 0;
+    std::memcpy(&n, damaged.data() + count_at, sizeof n);
+    REQUIRE(n == c.start.size());
+    const std::uint64_t huge = 4000000000ull;   // 4e9 particles: about 1.5 TB of arrays
+    damaged.replace(count_at, sizeof huge, reinterpret_cast<const char*>(&huge), sizeof huge);
+    std::istringstream in(damaged);
+    try {
+      sim.read_state(in);
+      FAIL("accepted");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "read_state: truncated state");
+    }
   }
   SUBCASE("a pair naming an unknown particle") {
     std::string damaged = bytes;

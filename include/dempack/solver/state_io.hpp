@@ -11,6 +11,7 @@
 //   u32 lower id per pair | u32 upper id per pair (list order) | History per pair (list order).
 // Pairs are saved by id, not index, so that reading does not depend on how indices were assigned.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <istream>
@@ -213,8 +214,21 @@ SimulationState<History> read_simulation_state(std::istream& is, std::size_t mat
   s.contacts.walls = get<std::uint64_t>(is);
   s.contacts.max_overlap_ratio = get<double>(is);
   if (n > std::numeric_limits<std::uint32_t>::max() || pairs > std::numeric_limits<std::uint32_t>::max() / 2 ||
-      !(s.skin > 0))
+      !(s.skin > 0) || !std::isfinite(s.skin))
     throw std::runtime_error("read_state: implausible sizes");
+  // Where the stream can tell how much is left, a count that the rest cannot hold is refused
+  // before any array is allocated for it (a damaged count would otherwise ask for gigabytes).
+  const std::uint64_t per_particle = sizeof(std::uint32_t) + sizeof(std::uint16_t) + 4 * sizeof(double) +
+                                     6 * 3 * sizeof(double) + 1 + Box::wall_count * sizeof(History);
+  const std::uint64_t per_pair = 2 * sizeof(std::uint32_t) + sizeof(History);
+  if (const std::streampos here = is.tellg(); here != std::streampos(-1)) {
+    is.seekg(0, std::ios::end);
+    const std::streampos end = is.tellg();
+    is.seekg(here);
+    if (end != std::streampos(-1) &&
+        n * per_particle + pairs * per_pair > static_cast<std::uint64_t>(end - here))
+      throw std::runtime_error("read_state: truncated state");
+  }
   ParticleSystem& p = s.particles;
   get_array(is, p.id, n);
   get_array(is, p.material, n);
