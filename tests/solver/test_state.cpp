@@ -78,6 +78,28 @@ TEST_CASE("write_state / read_state round trip: the resumed run is bitwise the u
   }
 }
 
+TEST_CASE("a rebuild requested before a save happens at the resumed run's next step") {
+  const Case c;
+  SimulationConfig config;
+  config.dt = 4e-7;
+  config.options.keep_history_until_rebuild = true;   // where a rebuild changes the state
+  Simulation<HookeSjkrModel> original({c.m}, 0, c.start, c.box, config);
+  original.run(50);
+  original.request_rebuild();
+  std::stringstream blob;
+  original.write_state(blob);
+  Simulation<HookeSjkrModel> resumed({c.m}, 0, c.start, c.box, config);
+  resumed.read_state(blob);
+  const std::uint64_t rebuilds = resumed.diagnostics().neighbor_rebuilds;
+  original.run(1);
+  resumed.run(1);
+  CHECK(original.diagnostics().neighbor_rebuilds == rebuilds + 1);
+  CHECK(resumed.diagnostics().neighbor_rebuilds == rebuilds + 1);
+  original.run(200);
+  resumed.run(200);
+  CHECK(resumed.state_checksum() == original.state_checksum());
+}
+
 TEST_CASE("read_state refuses a damaged or foreign blob and leaves the simulation unchanged") {
   const Case c;
   SimulationConfig config;

@@ -361,7 +361,7 @@ class Simulation {
     refuse_if_failed("write_state");
     write_simulation_state<History>(os, {steps_, diagnostics_.neighbor_rebuilds, list_skin_, diagnostics_.contacts,
                                          particles_, trigger_.reference(), wall_touched_, wall_history_, list_,
-                                         history_});
+                                         history_, rebuild_requested_});
   }
 
   /// Replaces the whole dynamic state by one written by write_state(). Throws std::runtime_error
@@ -386,6 +386,7 @@ class Simulation {
     trigger_.reset(s.reference, list_skin_);
     refresh_wall_candidates(s.reference);
     record_contacts_of_restored_state();
+    rebuild_requested_ = s.rebuild_requested;
     failed_ = false;   // a whole state again
   }
 

@@ -2,7 +2,8 @@
 // The binary blob of Simulation::write_state / read_state: the complete dynamic state, so that a
 // run read back continues bitwise as the uninterrupted one. Native byte order; the checkpoint file
 // around it (io/checkpoint.hpp) carries the version, model name and checksum. Layout, version 1:
-//   "dempackS" | u32 version | u32 sizeof(History) | u32 wall count | u32 0 |
+//   "dempackS" | u32 version | u32 sizeof(History) | u32 wall count | u32 flags (bit 0: a rebuild
+//   requested for the next step; blobs written before the flags have 0 there) |
 //   u64 steps | u64 neighbour rebuilds | u64 particles n | u64 listed pairs | f64 list skin (m) |
 //   u64 touching pairs | u64 touching walls | f64 max overlap ratio          (the last diagnostics)
 //   per particle, internal order: u32 id | u16 material | f64 radius, mass, inv_mass, inv_inertia |
@@ -44,6 +45,7 @@ struct SimulationStateRefs {
   const std::vector<History>& wall_history;        ///< w * n + q
   const VerletList& list;
   const std::vector<History>& pair_history;        ///< list order
+  bool rebuild_requested = false;                  ///< request_rebuild() pending for the next step
 };
 
 /// What read_simulation_state() gives back, checked: ranks and list rebuilt from the ids.
@@ -60,9 +62,13 @@ struct SimulationState {
   std::vector<History> wall_history;
   VerletList list;
   std::vector<History> pair_history;
+  bool rebuild_requested = false;
 };
 
 namespace detail::state_io {
+
+/// Bits of the header's flag word (0 in blobs of before it had any: none pending).
+inline constexpr std::uint32_t flag_rebuild_requested = 1;
 
 inline constexpr char magic[8] = {'d', 'e', 'm', 'p', 'a', 'c', 'k', 'S'};
 inline constexpr std::uint32_t version = 1;
@@ -154,7 +160,7 @@ void write_simulation_state(std::ostream& os, const SimulationStateRefs<History>
   put<std::uint32_t>(os, version);
   put<std::uint32_t>(os, static_cast<std::uint32_t>(sizeof(History)));
   put<std::uint32_t>(os, static_cast<std::uint32_t>(Box::wall_count));
-  put<std::uint32_t>(os, 0);
+  put<std::uint32_t>(os, s.rebuild_requested ? flag_rebuild_requested : 0);
   put<std::uint64_t>(os, s.steps);
   put<std::uint64_t>(os, s.neighbor_rebuilds);
   put<std::uint64_t>(os, n);
@@ -203,8 +209,10 @@ SimulationState<History> read_simulation_state(std::istream& is, std::size_t mat
     throw std::runtime_error("read_state: the state was written by a model with another contact history");
   if (get<std::uint32_t>(is) != static_cast<std::uint32_t>(Box::wall_count))
     throw std::runtime_error("read_state: wall count differs");
-  (void)get<std::uint32_t>(is);
+  const auto flags = get<std::uint32_t>(is);
+  if (flags & ~flag_rebuild_requested) throw std::runtime_error("read_state: unknown state flags");
   SimulationState<History> s;
+  s.rebuild_requested = (flags & flag_rebuild_requested) != 0;
   s.steps = get<std::uint64_t>(is);
   s.neighbor_rebuilds = get<std::uint64_t>(is);
   const auto n = get<std::uint64_t>(is);
