@@ -479,8 +479,9 @@ class Simulation {
       require(p.mass[q] > 0 && std::isfinite(p.mass[q]), who + " mass", p.mass[q], "must be > 0");
       // The laws use the mass, the integrator its inverse: they must be the same mass. (Any
       // positive inertia is accepted: a hollow or coated sphere has its own.)
-      require(std::isfinite(p.inv_mass[q]) && std::abs(p.inv_mass[q] * p.mass[q] - 1) <= 1e-12, who + " inv_mass",
-              p.inv_mass[q], "must be 1 / mass (" + format_value(1 / p.mass[q]) + " 1/kg)");
+      if (!(std::isfinite(p.inv_mass[q]) && std::abs(p.inv_mass[q] * p.mass[q] - 1) <= 1e-12))
+        throw InputError(who + " inv_mass", format_value(p.inv_mass[q]),
+                         "must be 1 / mass (" + format_value(1 / p.mass[q]) + " 1/kg)");
       require(p.inv_inertia[q] > 0 && std::isfinite(p.inv_inertia[q]), who + " inv_inertia", p.inv_inertia[q],
               "must be > 0");
       require(p.position[q].allFinite(), who + " position", p.position[q].norm(), "must be finite");
@@ -512,10 +513,10 @@ class Simulation {
     const auto& p = particles_;
     for (std::size_t k = 0; k < list_.size(); ++k) {
       const std::uint32_t a = list_.i()[k], b = list_.j()[k];
-      const double d2 = (p.position[a] - p.position[b]).squaredNorm();
-      require(d2 > 0, "particle ids " + std::to_string(std::min(p.id[a], p.id[b])) + " and " +
-                          std::to_string(std::max(p.id[a], p.id[b])) + " centre distance",
-              std::sqrt(d2), "must be > 0 (two spheres at the same centre)");
+      if (p.position[a] != p.position[b]) continue;   // the message is built only for the pair refused
+      throw InputError("particle ids " + std::to_string(std::min(p.id[a], p.id[b])) + " and " +
+                           std::to_string(std::max(p.id[a], p.id[b])) + " centre distance",
+                       format_value(0.0), "must be > 0 (two spheres at the same centre)");
     }
   }
 

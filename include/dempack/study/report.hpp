@@ -364,9 +364,9 @@ inline void write_info(const Study& s, std::size_t runs, std::size_t finished, c
 inline std::string contact_factor_used(const std::vector<std::optional<RunRecord>>& records) {
   std::vector<double> f;
   for (const auto& r : records)
-    if (r && std::isfinite(r->contact_factor) && std::find(f.begin(), f.end(), r->contact_factor) == f.end())
-      f.push_back(r->contact_factor);
+    if (r && std::isfinite(r->contact_factor)) f.push_back(r->contact_factor);
   std::sort(f.begin(), f.end());
+  f.erase(std::unique(f.begin(), f.end()), f.end());
   if (f.empty()) return "no finished run records it (the default is 1.01)";
   if (f.size() == 1) return num(f[0]) + " in every finished run that records it";
   std::string list;
