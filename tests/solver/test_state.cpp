@@ -155,6 +155,35 @@ TEST_CASE("read_state refuses a damaged or foreign blob and leaves the simulatio
     std::istringstream in(damaged);
     CHECK_THROWS_AS(sim.read_state(in), std::runtime_error);
   }
+  SUBCASE("a pair listed twice") {
+    std::string damaged = bytes;
+    // The blob ends with the lower ids, the upper ids and the histories of the pairs (list order):
+    // give a pair the partner of the pair before it in its row.
+    const std::size_t pairs = sim.neighbor_list().size();
+    const std::size_t history_bytes = pairs * sizeof(HertzModel::History);
+    const std::size_t upper_at = damaged.size() - history_bytes - pairs * sizeof(std::uint32_t);
+    const std::size_t lower_at = upper_at - pairs * sizeof(std::uint32_t);
+    const auto id_at = [&](std::size_t at, std::size_t k) {
+      std::uint32_t x = 0;
+      std::memcpy(&x, damaged.data() + at + k * sizeof x, sizeof x);
+      return x;
+    };
+    std::size_t k = 1;
+    while (k < pairs && id_at(lower_at, k) != id_at(lower_at, k - 1)) ++k;
+    REQUIRE(k < pairs);   // a row with two pairs
+    const std::uint32_t partner = id_at(upper_at, k - 1);
+    REQUIRE(partner != id_at(upper_at, k));
+    damaged.replace(upper_at + k * sizeof partner, sizeof partner, reinterpret_cast<const char*>(&partner),
+                    sizeof partner);
+    std::istringstream in(damaged);
+    try {
+      sim.read_state(in);
+      FAIL("accepted");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "read_state: the pair of ids " + std::to_string(id_at(lower_at, k)) + " and " +
+                                         std::to_string(partner) + " is listed twice");
+    }
+  }
   CHECK(sim.state_checksum() == before);
   sim.run(10);   // still usable
   CHECK(sim.step_count() == 60);

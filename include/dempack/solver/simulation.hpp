@@ -145,7 +145,7 @@ class Simulation {
     const std::size_t np = particles_.size();
     const int team = detail::max_threads();
     slots_.assign(static_cast<std::size_t>(team), Slot{});
-    std::exception_ptr error;
+    std::exception_ptr error, setup_error;
     bool failed = false;
     const bool parallel = np >= parallel_threshold;
     using Clock = std::chrono::steady_clock;
@@ -160,14 +160,22 @@ class Simulation {
     const auto team_body = [&](std::size_t t, std::size_t threads) {
       const bool master = t == 0;
       if (master) {
-        barrier_storage.emplace(static_cast<unsigned>(threads));
-        barrier = &*barrier_storage;
-        if (!split_.matches(threads, np)) split_.reset(threads, np);
-        tail_flags = std::make_unique<detail::StepFlag[]>(threads);
+        // The team's size is known only here. An exception may not leave a parallel region (it
+        // would terminate the program): one thrown here (bad_alloc) is kept for run() to rethrow
+        // once the region is over, and no step is begun.
+        try {
+          barrier_storage.emplace(static_cast<unsigned>(threads));
+          barrier = &*barrier_storage;
+          if (!split_.matches(threads, np)) split_.reset(threads, np);
+          tail_flags = std::make_unique<detail::StepFlag[]>(threads);
+        } catch (...) {
+          setup_error = std::current_exception();
+        }
       }
       if (threads > 1) {
         DEMPACK_OMP(omp barrier)
       }
+      if (setup_error) return;
       auto& P = particles_;
       const double dt = config_.dt;
       auto [b, e] = split_.block(t);
@@ -303,6 +311,7 @@ class Simulation {
     } else {
       team_body(0, 1);
     }
+    if (setup_error) std::rethrow_exception(setup_error);   // nothing was changed
     if (error) {
       // The step that threw had begun (half kick and drift done, not counted): nothing consistent
       // is left to continue from or to save.

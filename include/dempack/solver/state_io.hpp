@@ -19,6 +19,7 @@
 #include <limits>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -139,6 +140,15 @@ inline VerletList list_from_ids(const std::vector<std::uint32_t>& id, const std:
     pi[k] = index_of_id(id_i[k]);
     pj[k] = index_of_id(id_j[k]);
     if (!(rank[pi[k]] < rank[pj[k]])) throw std::runtime_error("read_state: a pair is not ordered by id");
+  }
+  // A pair listed twice would have its force added twice. The pairs of a row are contiguous (the
+  // row order is checked below), so a mark per partner, stamped with the row, finds a repeat.
+  std::vector<std::uint32_t> seen_in_row(n, std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (seen_in_row[pj[k]] == pi[k])
+      throw std::runtime_error("read_state: the pair of ids " + std::to_string(id_i[k]) + " and " +
+                               std::to_string(id_j[k]) + " is listed twice");
+    seen_in_row[pj[k]] = pi[k];
   }
   VerletList list;
   try {
