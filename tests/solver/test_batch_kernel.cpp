@@ -282,16 +282,25 @@ void check_walls(const Options& o, std::uint64_t seed) {
   std::vector<std::uint32_t> record_begin(static_cast<std::size_t>(n) + 1, 0);
   for (std::size_t q = 0; q < candidates.size(); ++q)
     record_begin[q + 1] = record_begin[q] + static_cast<std::uint32_t>(std::popcount(unsigned{candidates[q]}));
-  const WallInputs<typename Model::Params> in{table.data(),     param.data(),      reach.data(),
-                                              constant.data(),  mats.size() == 1,  static_cast<std::size_t>(n),
-                                              candidates.data(), record_begin.data()};
+  // Wall histories in use at random, also outside the candidates (cleared at the evaluation).
+  std::vector<std::uint8_t> touched0(static_cast<std::size_t>(n));
+  for (auto& t : touched0) t = static_cast<std::uint8_t>(rng.next() & 63u);
+  touched0[107] = 0;   // q % 50 == 7: no candidates; with no history either, the batched loop skips it
+  std::vector<std::uint32_t> near_wall, near_wall_before(static_cast<std::size_t>(n) + 1, 0);
+  for (std::size_t q = 0; q < candidates.size(); ++q) {
+    if ((candidates[q] | touched0[q]) != 0) near_wall.push_back(static_cast<std::uint32_t>(q));
+    near_wall_before[q + 1] = static_cast<std::uint32_t>(near_wall.size());
+  }
+  REQUIRE(near_wall_before[108] == near_wall_before[107]);   // 107 is not listed
+  const WallInputs<typename Model::Params> in{table.data(),      param.data(),       reach.data(),
+                                              constant.data(),   mats.size() == 1,   static_cast<std::size_t>(n),
+                                              candidates.data(), record_begin.data(), near_wall.data(),
+                                              near_wall_before.data()};
   // Records filled with a marker: those of walls out of reach are not written.
   const WallRecord marker{Vec3::Constant(7), Vec3::Constant(7), 7.0, 7};
   const std::vector<WallRecord> records0(record_begin.back(), marker);
   const std::vector<std::uint8_t> reached0(static_cast<std::size_t>(n), 0xff);
   const auto start = random_history<History>(n * Box::wall_count, seed + 3);
-  std::vector<std::uint8_t> touched0(static_cast<std::size_t>(n));
-  for (auto& t : touched0) t = static_cast<std::uint8_t>(rng.next() & 63u);
   const Vec3 g(0, 0, -9.81);
 
   auto p_ref = p;

@@ -71,6 +71,9 @@ struct WallCache {
   std::vector<std::uint8_t> candidates;
   /// Per particle + 1: the first WallRecord of its candidate walls (records exist for these only).
   std::vector<std::uint32_t> record_begin;
+  /// The particles with a candidate wall or a wall history in use (WallInputs::near_wall), and
+  /// per particle + 1 how many of them precede it.
+  std::vector<std::uint32_t> near_wall, near_wall_before;
 
   /// param_of(material): the index of (material, wall material) into `table`.
   template <class ParamOf>
@@ -88,24 +91,31 @@ struct WallCache {
   }
 
   /// The candidates: walls within reach + skin (m) of the positions the skin check measures from,
-  /// since a particle moves less than skin / 2 from them before the next build.
-  void refresh_candidates(const Box& box, const std::vector<Vec3>& reference, double skin) {
+  /// since a particle moves less than skin / 2 from them before the next build. `touched`: the
+  /// walls whose history is in use, per particle (a wall is touched only if it is a candidate, so
+  /// until the next build no particle outside near_wall gets one).
+  void refresh_candidates(const Box& box, const std::vector<Vec3>& reference, double skin,
+                          const std::vector<std::uint8_t>& touched) {
     const std::size_t n = reference.size();
     candidates.assign(n, 0);
     record_begin.assign(n + 1, 0);
+    near_wall.clear();
+    near_wall_before.assign(n + 1, 0);
     for (std::size_t q = 0; q < n; ++q) {
       for (int w = 0; w < Box::wall_count; ++w)
         if (!(box.wall_distance(w, reference[q]) > reach[q] + skin))
           candidates[q] = static_cast<std::uint8_t>(candidates[q] | (1u << w));
       record_begin[q + 1] = record_begin[q] + static_cast<std::uint32_t>(std::popcount(unsigned{candidates[q]}));
+      if ((candidates[q] | touched[q]) != 0) near_wall.push_back(static_cast<std::uint32_t>(q));
+      near_wall_before[q + 1] = static_cast<std::uint32_t>(near_wall.size());
     }
   }
 
   std::size_t record_count() const noexcept { return record_begin.empty() ? 0 : record_begin.back(); }
 
   WallInputs<Params> inputs(const Params* table, bool uniform) const noexcept {
-    return {table, param.data(), reach.data(), constant.data(), uniform, param.size(), candidates.data(),
-            record_begin.data()};
+    return {table,           param.data(),        reach.data(),     constant.data(),        uniform,
+            param.size(),    candidates.data(),   record_begin.data(), near_wall.data(), near_wall_before.data()};
   }
 };
 

@@ -95,6 +95,11 @@ struct WallInputs {
   /// loops test only these walls: in a thin bed most particles touch no wall.
   const std::uint8_t* candidates;
   const std::uint32_t* record_begin;   ///< per particle + 1: where its candidate walls' WallRecords start
+  /// The particles with a candidate wall or a wall history in use at the last build, in order (a
+  /// history in use outside the candidates is cleared at the next evaluation; none is begun
+  /// there): the only ones the batched loop looks at.
+  const std::uint32_t* near_wall;
+  const std::uint32_t* near_wall_before;   ///< per particle + 1: how many of near_wall precede it
 };
 
 /// Index of particle q's record for wall bit `bit` among its candidate walls (wall order).

@@ -578,7 +578,7 @@ class Simulation {
   /// The walls each particle may reach before the next list build (from the positions the skin
   /// check measures from), and room for their records.
   void refresh_wall_candidates(const std::vector<Vec3>& reference) {
-    walls_.refresh_candidates(box_, reference, list_skin_);
+    walls_.refresh_candidates(box_, reference, list_skin_, wall_touched_);
     records_.reset_walls(walls_.record_count(), reference.size());
   }
 

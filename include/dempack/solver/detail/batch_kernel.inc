@@ -186,8 +186,11 @@ template <ContactLaw Model, bool UpdateHistory>
 
 /// The wall contacts of particles [q0, q1) within reach, in (particle, wall) order: their particle,
 /// wall, record slot and centre-wall distance; clears the history of walls left behind. Returns
-/// how many. Not inlined into the wall loop: a loop of its own keeps its few variables in
-/// registers, which the evaluation after it needs all of.
+/// how many. Only the particles of WallInputs::near_wall are looked at (in a thin bed, most have
+/// no wall near: a test per particle was a branch the CPU mispredicted). Not inlined into the wall
+/// loop: a loop of its own keeps its few variables in registers, which the evaluation after it
+/// needs all of. What it reads is taken into locals first: the stores of flag bytes may alias
+/// anything, and would make the compiler reload every pointer and the box after each.
 template <ContactLaw Model, bool UpdateHistory>
 [[gnu::noinline]] int queue_wall_contacts(const ParticleSystem& p, const Box& box,
                                           const WallInputs<typename Model::Params>& in,
@@ -196,33 +199,43 @@ template <ContactLaw Model, bool UpdateHistory>
                                           std::uint32_t* lane_q, std::uint32_t* lane_w, std::uint32_t* lane_record,
                                           double* lane_dist) noexcept {
   using History = typename Model::History;
+  const Vec3* const position = p.position.data();
+  const std::uint8_t* const candidate = in.candidates;
+  const double* const reach_of = in.reach;
+  const std::uint32_t* const record_begin = in.record_begin;
+  const std::uint32_t* const near = in.near_wall;
+  const std::size_t stride = in.stride;
+  std::uint8_t* const reached = record.reached;
+  const bool recording = record.record != nullptr;
+  const double lo_x = box.lo.x(), hi_x = box.hi.x(), lo_y = box.lo.y(), hi_y = box.hi.y(), lo_z = box.lo.z(),
+               hi_z = box.hi.z();
   int n = 0;
-  for (std::size_t q = q0; q < q1; ++q) {
-    const unsigned candidates = in.candidates[q];
-    if ((candidates | touched[q]) == 0) continue;   // no wall near, no wall history
-    const Vec3 x = p.position[q];
-    const double reach = in.reach[q];
+  for (std::uint32_t s = in.near_wall_before[q0], s_end = in.near_wall_before[q1]; s < s_end; ++s) {
+    const std::uint32_t q = near[s];
+    const unsigned candidates = candidate[q];
+    if ((candidates | touched[q]) == 0) continue;   // its wall history was cleared since the build
+    const Vec3 x = position[q];
+    const double reach = reach_of[q];
     // Centre-wall distances in wall order, as Box::wall_distance computes them.
-    const double distance[6] = {x.x() - box.lo.x(), box.hi.x() - x.x(), x.y() - box.lo.y(),
-                                box.hi.y() - x.y(), x.z() - box.lo.z(), box.hi.z() - x.z()};
+    const double distance[6] = {x.x() - lo_x, hi_x - x.x(), x.y() - lo_y, hi_y - x.y(), x.z() - lo_z, hi_z - x.z()};
     unsigned within = 0;
     for (int w = 0; w < 6; ++w) within |= static_cast<unsigned>(!(distance[w] > reach)) << w;
     within &= candidates;
-    if (record.reached) record.reached[q] = static_cast<std::uint8_t>(within);
+    if (reached) reached[q] = static_cast<std::uint8_t>(within);
     if constexpr (UpdateHistory) {
       // A wall left behind: its history goes (rare; the bits say which).
       if (const unsigned stale = touched[q] & ~within) {
         for (int w = 0; w < 6; ++w)
-          if (stale & (1u << w)) history[static_cast<std::size_t>(w) * in.stride + q] = History{};
+          if (stale & (1u << w)) history[static_cast<std::size_t>(w) * stride + q] = History{};
         touched[q] = static_cast<std::uint8_t>(touched[q] & within);
       }
     }
     // Queue the walls within reach, in wall order.
     for (unsigned left = within; left != 0; left &= left - 1) {
       const int w = std::countr_zero(left);
-      lane_q[n] = static_cast<std::uint32_t>(q);
+      lane_q[n] = q;
       lane_w[n] = static_cast<std::uint32_t>(w);
-      if (record.record) lane_record[n] = wall_record_index(in.record_begin, candidates, q, 1u << w);
+      if (recording) lane_record[n] = wall_record_index(record_begin, candidates, q, 1u << w);
       lane_dist[n] = distance[w];
       ++n;
     }
