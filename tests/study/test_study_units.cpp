@@ -650,3 +650,31 @@ TEST_CASE("two model values read as one paper model get a table file each") {
   CHECK(std::filesystem::exists(dir / "table_3.csv"));   // Hooke is alone
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("a key set twice, in one list or by two axes at one grid point, is refused, naming both") {
+  const std::string radius = "[[axis]]\nname = \"r\"\nkey = \"particles.mean_radius\"\nvalues = [75e-6, 85e-6]\n";
+  // Two axes of one key: every run would be the second's, under the first's label.
+  CHECK(error_of(radius + "[[axis]]\nname = \"r2\"\nkey = \"particles.mean_radius\"\nvalues = [1e-4]\n") ==
+        "axis r2 = 1e-04: sets particles.mean_radius, which r=7.5e-05 sets too, in run r7.5e-05_r21e-04_rep1: one of "
+        "them would be silently undone; set each key in one axis");
+  // A condition of one axis setting another axis's key, only where its `when` holds.
+  const std::string dt = "[[axis]]\nname = \"dt\"\nkey = \"run.dt\"\nvalues = [1e-8]\n";
+  const std::string fine = "[[axis]]\nname = \"x\"\n[[axis.condition]]\nlabel = \"fine\"\nset = []\n"
+                           "when = { \"dt=1e-08\" = [\"run.dt=2e-9\"] }\n";
+  CHECK(error_of(dt + fine).find("axis x = fine: sets run.dt, which dt=1e-08 sets too") != std::string::npos);
+  const std::string elsewhere = "[[axis]]\nname = \"x\"\n[[axis.condition]]\nlabel = \"fine\"\nset = []\n"
+                                "when = { \"r=8.5e-05\" = [\"run.dt=2e-9\"] }\n";
+  CHECK(error_of(radius + elsewhere) == "(no error)");   // no other axis sets run.dt
+  // A condition's `when` refines its own `set`: the paper grid's Hooke cohesion is allowed.
+  CHECK_NOTHROW(Study::paper_grid().runs());
+  // One list naming a key twice.
+  CHECK(error_of("set = [\"run.dt=5e-9\", \"particles.count=120\", \"run.dt=2e-9\"]\n" + radius) ==
+        "set = run.dt=2e-9: sets run.dt a second time (entry 1 is run.dt=5e-9): give each key once");
+  CHECK(error_of("[[axis]]\nname = \"c\"\n[[axis.condition]]\nlabel = \"x\"\nset = [\"particles.count=120\", "
+                 "\"particles.count=100\"]\n")
+            .find("axis[1].condition x.set = particles.count=100: sets particles.count a second time") !=
+        std::string::npos);
+  CHECK(error_of(radius + "[[axis]]\nname = \"c\"\n[[axis.condition]]\nlabel = \"x\"\nset = []\n"
+                          "when = { \"r=7.5e-05\" = [\"run.dt=5e-9\", \"run.dt=2e-9\"] }\n")
+            .find("when.r=7.5e-05 = run.dt=2e-9: sets run.dt a second time") != std::string::npos);
+}

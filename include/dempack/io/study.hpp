@@ -148,6 +148,8 @@ struct Study {
 
  private:
   void validate_axes() const;
+  /// Refuses a grid point where two axes set one key (the one applied later would win silently).
+  void refuse_double_writes(const std::vector<std::size_t>& value) const;
   /// Whether a `when` condition "axis=label" holds at grid point `value`.
   bool when_holds(std::string_view condition, const std::vector<std::size_t>& value) const;
 };
@@ -362,6 +364,20 @@ inline Study Study::paper_grid() {
   return s;
 }
 
+namespace detail {
+
+/// Refuses a list of overrides that sets one key twice (the later would silently win).
+inline void refuse_repeated_keys(const std::vector<std::string>& overrides, const std::string& where) {
+  std::map<std::string_view, std::size_t> first;
+  for (std::size_t k = 0; k < overrides.size(); ++k)
+    if (const auto [it, fresh] = first.emplace(Scenario::override_key(overrides[k]), k); !fresh)
+      throw InputError(where, overrides[k],
+                       "sets " + std::string(it->first) + " a second time (entry " + std::to_string(it->second + 1) +
+                           " is " + overrides[it->second] + "): give each key once");
+}
+
+}  // namespace detail
+
 inline Study Study::parse_toml(std::string_view text, std::string_view source, const std::filesystem::path& dir) {
   const toml::table table = detail::parse_toml_table(text, source);
   detail::study_known_keys(table, "", {"name", "base", "set", "replicates", "physics_note", "axis"});
@@ -375,7 +391,10 @@ inline Study Study::parse_toml(std::string_view text, std::string_view source, c
     if (s.base_is_file() && std::filesystem::path(s.base).is_relative())
       s.base = std::filesystem::absolute(dir / s.base).lexically_normal().string();
   }
-  if (const toml::node* n = table.get("set")) s.set = detail::study_strings(*n, "set");
+  if (const toml::node* n = table.get("set")) {
+    s.set = detail::study_strings(*n, "set");
+    detail::refuse_repeated_keys(s.set, "set");
+  }
   if (const toml::node* n = table.get("replicates")) {
     if (!n->is_integer() || *n->value_exact<std::int64_t>() < 1)
       throw InputError("replicates", detail::toml_node_text(*n), "must be an integer >= 1");
@@ -524,6 +543,27 @@ inline std::string study_owned_key(std::string_view key) {
 
 }  // namespace detail
 
+inline void Study::refuse_double_writes(const std::vector<std::size_t>& value) const {
+  // Per key, the axis value that sets it at this point (its `set`, or a `when` of it that holds
+  // there: a value's `when` refines its own `set`).
+  std::map<std::string_view, std::size_t> writer;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const StudyValue& v = axes[a].values[value[a]];
+    std::set<std::string_view> keys;
+    for (const std::string& o : v.set) keys.insert(Scenario::override_key(o));
+    for (const auto& [cond, overrides] : v.when)
+      if (when_holds(cond, value))
+        for (const std::string& o : overrides) keys.insert(Scenario::override_key(o));
+    for (const std::string_view key : keys)
+      if (const auto [it, fresh] = writer.emplace(key, a); !fresh) {
+        const auto named = [&](std::size_t b) { return axes[b].name + "=" + axes[b].values[value[b]].label; };
+        throw InputError("axis " + axes[a].name, axes[a].values[value[a]].label,
+                         "sets " + std::string(key) + ", which " + named(it->second) + " sets too, in run " +
+                             folder_name(value, 1) + ": one of them would be silently undone; set each key in one axis");
+      }
+  }
+}
+
 inline void Study::validate_axes() const {
   if (!detail::study_name_ok(name, true)) throw InputError("name", name, "must be non-empty and use only A-Z a-z 0-9 . _ -");
   if (replicates < 1 || replicates > 1000) throw InputError("replicates", std::to_string(replicates), "must be in [1, 1000]");
@@ -576,7 +616,11 @@ inline void Study::validate_axes() const {
       const std::string where = "axis[" + std::to_string(a + 1) + "]" +
                                 (axes[a].key.empty() ? ".condition " + v.label + ".set" : ".key " + axes[a].key);
       check_overrides(v.set, where);
-      for (const auto& [cond, overrides] : v.when) check_overrides(overrides, where);
+      detail::refuse_repeated_keys(v.set, where);
+      for (const auto& [cond, overrides] : v.when) {
+        check_overrides(overrides, where);
+        detail::refuse_repeated_keys(overrides, where + ".when." + cond);
+      }
     }
 }
 
@@ -625,6 +669,7 @@ inline std::vector<StudyRun> Study::runs() const {
       r.replicate = rep;
       r.folder = folder_name(idx, rep);
       r.scenario = base_s;
+      if (rep == 1) refuse_double_writes(idx);
       try {
         for (std::size_t a = 0; a < axes.size(); ++a)
           for (const auto& o : axes[a].values[idx[a]].set) r.scenario.apply_override(o);
