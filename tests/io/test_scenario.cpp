@@ -240,6 +240,10 @@ TEST_CASE("validate names the field of every bad value the issue lists") {
   CHECK(validation_of("[box]\ninitial_porosity = 0.0\n").field == "box.initial_porosity");
   CHECK(validation_of("[box]\ninitial_porosity = 1.0\n").field == "box.initial_porosity");
   CHECK(validation_of("[box]\ninitial_porosity = 1.5\n").field == "box.initial_porosity");
+  // An impossible placement with no bound on its tries would run for hours before failing.
+  CHECK(validation_of("[box]\nmax_attempts = 9223372036854775807\n").field == "box.max_attempts");
+  CHECK(validation_of("[box]\nmax_attempts = 100000001\n").field == "box.max_attempts");
+  CHECK(validation_of("[box]\nmax_attempts = 100000000\n").field == "(accepted)");
   CHECK(validation_of("[box]\nx = 1e-4\n").field == "box.x");   // box too small for the 75 um particle
   CHECK(validation_of("[particles]\ndistribution = \"gaussian\"\n[box]\ny = 2.2e-4\n").field == "box.y");   // r_max 115 um
   CHECK(validation_of("[model]\nnormal = \"herz\"\n").field == "model.normal");

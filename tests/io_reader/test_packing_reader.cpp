@@ -176,4 +176,32 @@ TEST_CASE("reader: malformed dumps name the line") {
                                "2 0.002 0.001 0.001 1e-4\n"
                                "3 0.003 0.001 0.001 -1e-4\n";
   CHECK(error_field(negative) == "packing.txt line 12 radius");
+  // A column named twice: which one holds the positions is not known.
+  CHECK(error_message(std::string(dump_header) + "ITEM: ATOMS id x y z radius x\n") ==
+        "packing.txt line 9 = x: names a column twice: which one holds the values is not known");
+  // A count of atoms the file cannot hold (1e300 would overflow a count), refused on its line.
+  const std::string huge = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1e300\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n";
+  CHECK(error_message(huge) == "packing.txt line 4 = 1e300: more atoms than the file has lines left (4)");
+  // Fewer atoms than declared, before the next snapshot: said so, not read as a short line.
+  const std::string fewer = std::string(dump_header) +
+                            "ITEM: ATOMS id x y z radius\n"
+                            "1 0.001 0.001 0.001 1e-4\n"
+                            "2 0.002 0.001 0.001 1e-4\n" +
+                            dump_header;
+  CHECK(error_message(fewer).find("the ATOMS section ends after 2 of the 3 atoms") != std::string::npos);
+  // A mass that is not positive (it would turn gravity around when subtracted).
+  for (const char* m : {"0", "-5"}) {
+    const std::string massless = std::string(dump_header) +
+                                 "ITEM: ATOMS id x y z radius mass\n"
+                                 "1 0.001 0.001 0.001 1e-4 1e-9\n"
+                                 "2 0.002 0.001 0.001 1e-4 " + m + "\n"
+                                 "3 0.003 0.001 0.001 1e-4 1e-9\n";
+    CHECK(error_field(massless) == "packing.txt line 11 mass");
+  }
+}
+
+TEST_CASE("reader: a text file with two box lines is refused, naming both") {
+  CHECK(error_message("box 0 1 0 1 0 1\nbox 0 2 0 2 0 2\n0.5 0.5 0.5 0.1\n") ==
+        "packing.txt line 2 = box 0 2 0 2 0 2: a second box line (the first is packing.txt line 1): give one");
+  CHECK(error_field("# box 0 1 0 1 0 1\n0.5 0.5 0.5 0.1\nbox 0 1 0 1 0 1\n") == "packing.txt line 3");
 }

@@ -175,10 +175,18 @@ inline analysis::Packing assemble(const LineReader& in, const std::vector<RawSph
   return p;
 }
 
+/// Refuses a second box line (the last would silently win), naming both lines.
+inline void refuse_second_box(const LineReader& in, std::size_t k, std::optional<std::size_t>& box_line) {
+  if (box_line)
+    throw InputError(in.where(k), in.line(k), "a second box line (the first is " + in.where(*box_line) + "): give one");
+  box_line = k;
+}
+
 inline PackingSource read_text(const LineReader& in, const PackingReadOptions& o) {
   PackingSource out;
   out.format = "text";
   std::optional<Box> file_box;
+  std::optional<std::size_t> box_line;   // the line that gave file_box
   std::size_t columns = 0;
   std::vector<RawSphere> raw;
   for (std::size_t k = 0; k < in.size(); ++k) {
@@ -192,13 +200,16 @@ inline PackingSource read_text(const LineReader& in, const PackingReadOptions& o
         std::strtod(w.c_str(), &end);
         return !w.empty() && *end == '\0';
       };
-      if (is_box_keyword(comment, 0) && comment.size() == 7 && std::all_of(comment.begin() + 1, comment.end(), numeric))
+      if (is_box_keyword(comment, 0) && comment.size() == 7 && std::all_of(comment.begin() + 1, comment.end(), numeric)) {
+        refuse_second_box(in, k, box_line);
         file_box = box_from(in, k, comment, 1);
+      }
       text.resize(hash);
     }
     const auto t = split_tokens(text, true);
     if (t.empty()) continue;
     if (is_box_keyword(t, 0)) {
+      refuse_second_box(in, k, box_line);
       file_box = box_from(in, k, t, 1);
       continue;
     }
@@ -267,6 +278,10 @@ inline PackingSource read_dump(const LineReader& in, const PackingReadOptions& o
       const auto v = split_tokens(next_line("the number of atoms"), false);
       const double n = v.size() == 1 ? in.number(k, v[0], "number of atoms") : -1;
       if (!(n >= 0) || n != std::floor(n)) throw InputError(in.where(k), in.line(k), "not a number of atoms");
+      // One line per atom: a count the rest of the file cannot hold is refused before it is used.
+      if (n > static_cast<double>(in.size() - k - 1))
+        throw InputError(in.where(k), v[0],
+                         "more atoms than the file has lines left (" + std::to_string(in.size() - k - 1) + ")");
       atoms = static_cast<std::size_t>(n);
     } else if (item == "BOX" && t.size() >= 3 && t[2] == "BOUNDS") {
       if (t.size() > 3 && (t[3] == "xy" || t.size() > 6))
@@ -284,7 +299,9 @@ inline PackingSource read_dump(const LineReader& in, const PackingReadOptions& o
       if (!atoms) throw InputError(in.where(k), in.line(k), "ITEM: ATOMS before ITEM: NUMBER OF ATOMS");
       if (!box && !o.box) throw InputError(in.where(k), in.line(k), "ITEM: ATOMS before ITEM: BOX BOUNDS");
       std::map<std::string, std::size_t> col;
-      for (std::size_t c = 2; c < t.size(); ++c) col.emplace(t[c], c - 2);
+      for (std::size_t c = 2; c < t.size(); ++c)
+        if (!col.emplace(t[c], c - 2).second)
+          throw InputError(in.where(k), t[c], "names a column twice: which one holds the values is not known");
       const auto find = [&](std::initializer_list<const char*> names) -> std::optional<std::size_t> {
         for (const char* n : names)
           if (const auto it = col.find(n); it != col.end()) return it->second;
@@ -309,6 +326,10 @@ inline PackingSource read_dump(const LineReader& in, const PackingReadOptions& o
       raw.clear();
       for (std::size_t n = 0; n < *atoms; ++n) {
         const auto v = split_tokens(next_line("atom " + std::to_string(n + 1) + " of " + std::to_string(*atoms)), false);
+        if (!v.empty() && v[0] == "ITEM:")
+          throw InputError(in.where(k), in.line(k),
+                           "the ATOMS section ends after " + std::to_string(n) + " of the " + std::to_string(*atoms) +
+                               " atoms that ITEM: NUMBER OF ATOMS declares");
         if (v.size() < width)
           throw InputError(in.where(k), std::to_string(v.size()) + " columns",
                            "short line: the ATOMS header names " + std::to_string(width) + " columns");
@@ -333,7 +354,10 @@ inline PackingSource read_dump(const LineReader& in, const PackingReadOptions& o
           for (int a = 0; a < 3; ++a) f[a] = in.number(k, v[*f_col[a]], std::string("f") + "xyz"[a]);
           s.force = f;
         }
-        if (has_mass) s.mass = in.number(k, v[*m_col], "mass");
+        if (has_mass) {
+          s.mass = in.number(k, v[*m_col], "mass");
+          if (!(*s.mass > 0)) throw InputError(in.where(k) + " mass", v[*m_col], "must be > 0");
+        }
         raw.push_back(s);
       }
     } else {

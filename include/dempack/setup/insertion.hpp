@@ -35,6 +35,8 @@ namespace dempack {
 
 /// The Rng stream that places particles.
 inline constexpr std::uint64_t insertion_stream = 2;
+/// The most random tries per particle a scenario may ask for (about 5 s of tries for one sphere).
+inline constexpr std::uint64_t max_placement_attempts = 100000000;
 
 struct BoxSpec {
   double x = 6e-3;                       ///< box length along x, m
@@ -50,7 +52,9 @@ struct BoxSpec {
             "must be in (0, 1)");
     require(min_gap_fraction >= 0 && min_gap_fraction <= 1, prefix + ".min_gap_fraction", min_gap_fraction,
             "must be in [0, 1]");
-    require(max_attempts >= 1, prefix + ".max_attempts", static_cast<double>(max_attempts), "must be >= 1");
+    // Bounded so that a placement that cannot succeed is refused in seconds, not after hours.
+    require(max_attempts >= 1 && max_attempts <= max_placement_attempts, prefix + ".max_attempts",
+            static_cast<double>(max_attempts), "must be in [1, 1e8]");
   }
 
   /// Throws InputError unless a sphere of radius r_max with its wall gaps fits across x and y.
