@@ -310,6 +310,11 @@ TEST_CASE("apply_override: --set section.key=value with the key's type") {
   CHECK(refusal([&] { s.apply_override("run.allow_large_dt=yes"); }).field == "run.allow_large_dt");
   CHECK(refusal([&] { s.apply_override("particles.distribution=flat"); }).field == "particles.distribution");
   CHECK(refusal([&] { s.apply_override("particles.count"); }).field == "--set");
+  CHECK(refusal([&] { s.apply_override("=5"); }).what == "--set = =5: names no key before '=' (expected section.key=value)");
+  // A magnitude below the doubles' normal range is not "not finite": the message says what it is.
+  CHECK(refusal([&] { s.apply_override("run.dt=1e-310"); }).what ==
+        "run.dt = 1e-310: is too small for a double (nonzero, below 2.2e-308 in magnitude)");
+  CHECK(refusal([&] { s.apply_override("run.dt=1e400"); }).what == "run.dt = 1e400: must be a finite number");
   // A bad but well-typed value passes the override and is caught by validate.
   s.apply_override("box.initial_porosity=1.2");
   CHECK(refusal([&] { s.validate(); }).field == "box.initial_porosity");

@@ -472,8 +472,9 @@ void scenario_read_text(std::string_view text, const std::string& field, T& out)
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-      throw InputError(field, s, "must be a finite number");
+    if (s.empty() || *end != '\0' || !std::isfinite(v)) throw InputError(field, s, "must be a finite number");
+    // Finite with ERANGE: below the smallest normal double (an overflow is infinite, refused above).
+    if (errno == ERANGE) throw InputError(field, s, "is too small for a double (nonzero, below 2.2e-308 in magnitude)");
     out = v;
   } else if constexpr (std::is_same_v<T, std::uint64_t>) {
     std::uint64_t v = 0;
@@ -609,6 +610,7 @@ inline void Scenario::apply_override(std::string_view assignment) {
   if (eq == std::string_view::npos)
     throw InputError("--set", assignment, "expected section.key=value (for example run.dt=5e-9)");
   const std::string_view key = override_key(assignment);
+  if (key.empty()) throw InputError("--set", assignment, "names no key before '=' (expected section.key=value)");
   const std::string_view value = detail::trim_blanks(assignment.substr(eq + 1));
   bool found = false;
   detail::visit_scenario_fields(*this, [&](std::string_view sec, std::string_view k, auto& field, std::string_view) {
