@@ -41,6 +41,39 @@ void collide_help() {
                "  --allow-large-dt             accept a --dt above the stable limit, on purpose\n";
 }
 
+/// Refuses an impact that --speed makes too violent for the model or the step: here the impact
+/// speed is known (a packing only bounds it), so the Hertz collision can be checked as Hooke's is,
+/// and the peak overlap too. At --speed 1e6 the spheres went through each other and the run ended
+/// as "diverged".
+void refuse_unresolved_impact(const Args& a, const ImpactSetup& s, const Material& m, NormalModelKind law) {
+  const double normal_speed = s.speed * std::cos(s.angle);
+  const auto mass = [&](double r) { return m.density * 4.0 / 3.0 * pi * r * r * r; };
+  const double mi = mass(s.radius), mj = s.wall ? 0.0 : mass(s.radius_j);
+  const double mass_eff = s.wall ? mi : mi * mj / (mi + mj);
+  const double radius_eff = s.wall ? s.radius : s.radius * s.radius_j / (s.radius + s.radius_j);
+  const double young_eff = PairProperties::make(m, m).young_eff;
+  const std::string speed = a.text("--speed", format_value(s.speed));
+  // The deepest overlap the laws are meant for (Hertz's theory holds for overlaps small against R).
+  constexpr double max_overlap_fraction = 0.1;
+  const double overlap = law == NormalModelKind::hertz
+                             ? hertz_peak_overlap(mass_eff, radius_eff, young_eff, normal_speed)
+                             : normal_speed * hooke_collision_time(mass_eff, radius_eff, young_eff,
+                                                                   m.characteristic_velocity, m.restitution) / pi;
+  if (overlap > max_overlap_fraction * radius_eff)
+    throw InputError("--speed", speed,
+                     "drives the spheres " + format_value(overlap / radius_eff) + " R* into each other (elastic peak " +
+                         "overlap " + format_value(overlap) + " m, R* = " + format_value(radius_eff) +
+                         " m); the contact laws hold to " + format_value(max_overlap_fraction) +
+                         " R*. Use a lower speed, or allow it with --allow-large-dt");
+  if (law != NormalModelKind::hertz) return;   // Hooke's collision time is checked with the Rayleigh time
+  const double t_c = hertz_collision_time(mass_eff, radius_eff, young_eff, normal_speed);
+  if (s.dt * min_steps_per_hooke_collision > t_c)
+    throw InputError("--dt", a.text("--dt", format_value(s.dt)),
+                     "gives " + format_value(t_c / s.dt) + " steps per Hertz collision (t_c = " + format_value(t_c) +
+                         " s at --speed " + speed + "); at least " + format_value(min_steps_per_hooke_collision) +
+                         " are needed. Use a smaller dt, or allow it with --allow-large-dt");
+}
+
 }  // namespace
 
 int run_collide(const std::vector<std::string>& argv) {
@@ -125,6 +158,7 @@ int run_collide(const std::vector<std::string>& argv) {
   } catch (const InputError& e) {
     throw InputError("--dt", a.text("--dt", format_value(s.dt)), e.why());
   }
+  if (!a.has("--allow-large-dt")) refuse_unresolved_impact(a, s, m, normal_model_kind(model));
 
   std::string model_name;
   double pull_off = 0;

@@ -256,6 +256,12 @@ TEST_CASE("collide refuses bad input: exit status 2, the flag and the value in t
       {{"--dt", "1e-3"}, "--dt", "1e-3"},   // 1e4 Rayleigh times: refused as by pack
       {{"--max-time", "1e-9"}, "--max-time", "1e-9"},   // ends before the spheres touch: not a capture
       {{"--dt", "1e-16"}, "--dt", "1e-16"},             // 2e11 steps: refused, not a hang
+      // An impact beyond the laws (peak overlap 264 R*: the spheres went through each other and the
+      // run "diverged"), also at a wall and under Hooke; and a Hertz collision of under 10 steps.
+      {{"--speed", "1e6"}, "--speed", "drives the spheres 263.98"},
+      {{"--speed", "150", "--wall"}, "--speed", "150"},
+      {{"--speed", "200", "--model", "hooke"}, "--speed", "200"},
+      {{"--speed", "50", "--dt", "2.4e-8"}, "--dt", "steps per Hertz collision"},
       {{"--poisson", "0.7"}, "--poisson", "0.7"},
       {{"--young", "-2e11"}, "--young", "-2e11"},
       {{"--density", "nan"}, "--density", "nan"},

@@ -44,6 +44,13 @@ inline double hertz_collision_time(double mass_eff, double radius_eff, double yo
   return 2.8682 * std::pow(mass_eff * mass_eff / (radius_eff * young_eff * young_eff * impact_speed), 0.2);
 }
 
+/// Peak overlap of an elastic Hertz impact, m: (15 m* v^2 / (16 Y* sqrt(R*)))^(2/5), for effective
+/// mass (kg), radius (m), Young modulus (Pa) and relative normal impact speed (m/s). Damping and
+/// cohesion change it little at the speeds where it matters, so it bounds how deep an impact goes.
+inline double hertz_peak_overlap(double mass_eff, double radius_eff, double young_eff, double impact_speed) {
+  return std::pow(15.0 * mass_eff * impact_speed * impact_speed / (16.0 * young_eff * std::sqrt(radius_eff)), 0.4);
+}
+
 /// Hooke (LIGGGHTS normal_model_hooke) damped contact duration, s; V the characteristic velocity.
 inline double hooke_collision_time(double mass_eff, double radius_eff, double young_eff, double characteristic_velocity,
                                    double restitution) {
