@@ -209,8 +209,8 @@ TEST_CASE("jkr: refused with vdw, and with hooke, naming the field and why") {
   CHECK(with_vdw.find("model.cohesion") != std::string::npos);
   CHECK(with_vdw.find("jkr+vdw") != std::string::npos);
   CHECK(with_vdw.find("h_min") != std::string::npos);
-  CHECK(message("hertz", "vdw+jkr").find("counted") == std::string::npos);   // any order is refused
-  CHECK_FALSE(message("hertz", "vdw+jkr").empty());
+  // Any order is refused, for the same reason.
+  CHECK(message("hertz", "vdw+jkr").find("jkr + vdw would count it twice") != std::string::npos);
   const std::string with_hooke = message("hooke", "jkr");
   CHECK(with_hooke.find("hertz") != std::string::npos);
   CHECK(message("hertz", "jkr").empty());

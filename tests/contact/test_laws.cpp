@@ -9,6 +9,7 @@
 #include <variant>
 
 #include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/rolling/none.hpp>
 #include <dempack/contact/tangential/none.hpp>
 
 #include "contact/theory.hpp"
@@ -130,6 +131,20 @@ TEST_CASE("Tangential history: stick = -k_t xi - gamma_t v_slip (uncapped dampin
   CHECK((f_stick - (-nr.kt * xi_expected - nr.gamma_t * g.v_slip)).norm() < 1e-13 * f_stick.norm());
   CHECK(std::abs(s.displacement.dot(g.normal)) < 1e-14 * s.displacement.norm());
 
+  // A history with a part along the normal (the contact has rolled since it was stored): that part
+  // is dropped, and what is left is not rescaled to the old length (LIGGGHTS projects; LAMMPS'
+  // gran/hertz/history rotates and rescales).
+  TangentialHistory::State tilted;
+  tilted.displacement = Vec3(1e-10, 2e-10, 0) + 4e-10 * g.normal;
+  const Vec3 advanced = tilted.displacement + g.v_slip * g.dt;
+  const Vec3 projected = advanced - advanced.dot(g.normal) * g.normal;
+  REQUIRE(std::abs(advanced.dot(g.normal)) > 0.5 * advanced.norm());   // a large normal part
+  REQUIRE(nr.kt * projected.norm() < limit);                             // sticking: no Coulomb rescale
+  TangentialHistory::evaluate({}, g, nr, limit, tilted);
+  CHECK((tilted.displacement - projected).norm() < 1e-14 * projected.norm());
+  const Vec3 rescaled = projected * (advanced.norm() / projected.norm());
+  CHECK((tilted.displacement - rescaled).norm() > 0.1 * projected.norm());
+
   TangentialHistory::State big;
   big.displacement = Vec3(0, 1e-6, 0);
   const Vec3 f_slide = TangentialHistory::evaluate({}, g, nr, limit, big);
@@ -137,6 +152,28 @@ TEST_CASE("Tangential history: stick = -k_t xi - gamma_t v_slip (uncapped dampin
   CHECK(relative_error(nr.kt * big.displacement.norm(), limit) < 1e-13);
   CHECK((f_slide + nr.kt * big.displacement).norm() < 1e-13 * f_slide.norm());   // F = -k_t xi after rescale
   CHECK(std::abs(f_slide.dot(g.normal)) < 1e-13 * f_slide.norm());
+}
+
+TEST_CASE("The tangential force's torques: tau_i = -(R_i - delta/2) n x F_t, tau_j = -(R_j - delta/2) n x F_t (Eq. 11)") {
+  // Unequal spheres, so that a split by any other arms (R_i and R_j, or the swap-symmetric
+  // R_i - delta R_i / (R_i + R_j)) differs; no rolling friction, so the torques are the tangential
+  // force's alone.
+  using Model = ContactModel<Hertz, TangentialHistory, NoCohesion, NoRolling>;
+  const double delta = 2e-8;
+  const ContactGeometry g = touching_pair(delta);
+  const auto p = Model::make(iron, iron);
+  Model::History h;
+  h.tangential.displacement = Vec3(1e-10, 2e-10, 0);   // sticking: a force across the plane
+  const PairForce f = Model::evaluate(p, g, h);
+  const Vec3 ft = f.force - f.force.dot(g.normal) * g.normal;
+  REQUIRE(ft.norm() > 1e-3 * std::abs(f.normal_force));
+  CHECK(relative_error(g.arm_i, ri - 0.5 * g.overlap) < 1e-15);
+  CHECK(relative_error(g.arm_j, rj - 0.5 * g.overlap) < 1e-15);
+  const Vec3 n_cross_ft = g.normal.cross(ft);
+  CHECK((f.torque_i + (ri - 0.5 * delta) * n_cross_ft).norm() < 1e-6 * f.torque_i.norm());
+  CHECK((f.torque_j + (rj - 0.5 * delta) * n_cross_ft).norm() < 1e-6 * f.torque_j.norm());
+  // The arms R_i, R_j would differ by delta / 2 / R (1.3e-4 here), well above the tolerance.
+  CHECK((f.torque_i + ri * n_cross_ft).norm() > 1e-5 * f.torque_i.norm());
 }
 
 TEST_CASE("ContactModel: the Coulomb limit is mu |F_n| of the normal law, without sJKR (tangential_reduce off)") {

@@ -223,7 +223,7 @@ TEST_CASE("LIGGGHTS 3.8's history rule is refused with JKR, whose bonds hold bey
   CHECK(refused_field<HertzSjkrModel>(o).empty());
 }
 
-TEST_CASE("limitForce is refused with JKR, whose normal force has no damping part to clamp") {
+TEST_CASE("limitForce is refused with JKR, whose tension is physical (a clamp at 0 would cut the adhesion)") {
   ContactOptions o;
   o.limit_force = true;
   CHECK(refused_field<HertzJkrModel>(o) == "options.limit_force");
