@@ -3,17 +3,31 @@
 // first: Ctrl-C (SIGINT), kill (SIGTERM), and a closed terminal (SIGHUP). A hang-up is left
 // alone where the program was started to ignore it (nohup): there the work must go on. (A broken
 // pipe is ignored from the start of main(): ignore_broken_pipes.)
+#include <pthread.h>
 #include <signal.h>
 
 #include <csignal>
 
 namespace dempack::cli {
 
+/// The stop signals as a set.
+inline sigset_t stop_signal_set() {
+  sigset_t set;
+  ::sigemptyset(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaddset(&set, s);
+  return set;
+}
+
+/// Installs `handler` for the stop signals, then unblocks them: a study starts its runs with them
+/// blocked (study.cpp, launch), so that one sent between its fork and the run's exec waits,
+/// pending, for this handler instead of being lost with the study's handler.
 inline void on_stop_signals(void (*handler)(int)) {
   std::signal(SIGINT, handler);
   std::signal(SIGTERM, handler);
   struct sigaction now {};
   if (::sigaction(SIGHUP, nullptr, &now) == 0 && now.sa_handler != SIG_IGN) std::signal(SIGHUP, handler);
+  const sigset_t stops = stop_signal_set();
+  ::pthread_sigmask(SIG_UNBLOCK, &stops, nullptr);
 }
 
 /// A broken pipe on stdout or stderr (the reader of `2>&1 | tee log` gone) would by default kill

@@ -445,7 +445,15 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads, RunS
   argv.push_back(nullptr);
   std::cout.flush();
   std::cerr.flush();
+  // The stop signals are blocked from before the fork to the run's own handlers (on_stop_signals,
+  // which unblocks them): a mask and pending signals survive exec, so a signal that reaches the
+  // child in between (forwarded once by the study, or a Ctrl-C to the process group) waits for the
+  // run to take it, instead of setting the study's flag in the child and being lost with it.
+  const sigset_t stops = stop_signal_set();
+  sigset_t before;
+  ::pthread_sigmask(SIG_BLOCK, &stops, &before);
   const pid_t pid = ::fork();
+  if (pid != 0) ::pthread_sigmask(SIG_SETMASK, &before, nullptr);
   if (pid < 0) throw std::runtime_error("cannot start a run: fork failed");
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);

@@ -575,7 +575,9 @@ namespace {
 
 /// `dempack pack ARGS` started in the background, stdout and stderr to `out` (default /dev/null),
 /// the signals as a shell leaves them; its pid.
-pid_t start_pack(const std::vector<std::string>& args, int out = -1) {
+/// `pending`: a signal blocked and raised in the child before its exec, as a study's signal that
+/// reaches a run it is starting (pending, it waits for the run's handler).
+pid_t start_pack(const std::vector<std::string>& args, int out = -1, int pending = 0) {
   std::vector<std::string> all = {dempack_bin, "pack"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -589,6 +591,13 @@ pid_t start_pack(const std::vector<std::string>& args, int out = -1) {
     ::dup2(to, 2);
     ::signal(SIGHUP, SIG_DFL);   // as from a terminal, even where the tests run under nohup
     ::signal(SIGPIPE, SIG_DFL);
+    if (pending != 0) {
+      sigset_t set;
+      ::sigemptyset(&set);
+      ::sigaddset(&set, pending);
+      ::sigprocmask(SIG_BLOCK, &set, nullptr);
+      ::raise(pending);
+    }
     ::execv(dempack_bin.c_str(), argv.data());
     ::_exit(127);
   }
@@ -639,6 +648,23 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
     CHECK(dempack::read_checkpoint(d / "checkpoint.bin").step > 0);   // the signal's, not step 0's
     CHECK(!lock_held(d));   // released when the process ended
   }
+}
+
+TEST_CASE("pack: a stop signal pending when it starts (blocked by the study that launched it) stops it with a checkpoint") {
+  // A study blocks the stop signals across its fork and the run's exec; one sent in between is
+  // pending when pack starts. It must reach pack's handler once pack unblocks them: the run stops
+  // at its first check and says why, instead of running to its cap with the signal blocked.
+  const fs::path d = fresh_dir("pending");
+  std::vector<std::string> args;
+  std::istringstream words(small_bed + " --set run.max_time=0.05 --out " + d.string());
+  for (std::string w; words >> w;) args.push_back(w);
+  const pid_t pid = start_pack(args, -1, SIGTERM);
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  CHECK(fs::exists(d / "checkpoint.bin"));
+  CHECK(json_string_field(slurp(d / "summary.json"), "stop_reason") == "signal");   // not "time_cap"
 }
 
 TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the run, which finishes") {
