@@ -252,8 +252,19 @@ Simulation<HertzModel> two_spheres_at_rest() {
 
 TEST_CASE("a particle whose position became NaN stops the run (the skin check keeps the NaN)") {
   Simulation<HertzModel> sim = two_spheres_at_rest();
+  const std::uint32_t id = sim.particles().id[0];
+  const std::uint64_t step = sim.step_count() + 1;   // the first step of the run
   sim.particles().velocity[0].x() = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS(sim.run(10));
+  std::string what;
+  try {
+    sim.run(10);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  // Named by its id (the index in the cell-sorted order means nothing to the caller).
+  CHECK(what == "particle id " + std::to_string(id) +
+                    " has a non-finite position in step " + std::to_string(step) +
+                    " (x = nan; the run diverged; try a smaller dt)");
 }
 
 TEST_CASE("a sphere driven through a wall stops the run at the next rebuild, naming it") {

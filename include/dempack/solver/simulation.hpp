@@ -430,6 +430,9 @@ class Simulation {
  private:
   /// Below this many particles a step runs on one thread (a thread team costs more than it saves).
   static constexpr std::size_t parallel_threshold = 256;
+  /// The most particles a simulation takes: its cell grid (up to 8 n + 64 cells) and its wall
+  /// slots (6 n) are numbered in 32 bits.
+  static constexpr std::size_t max_particles = 500000000;
 
   struct alignas(64) Slot {
     /// The largest squared displacement of the thread's particles, by step parity: written at the
@@ -476,7 +479,8 @@ class Simulation {
     require(wall_material_ < materials_.size(), "wall_material", wall_material_, "is not an index into the materials");
     const auto& p = particles_;
     const std::size_t n = p.size();
-    require(n < std::numeric_limits<std::uint32_t>::max(), "particles", static_cast<double>(n), "too many particles");
+    require(n <= max_particles, "particles", static_cast<double>(n),
+            "too many: the cell grid's (8 n cells) and the walls' (6 n slots) 32-bit indices hold up to 5e8");
     const bool sizes = p.material.size() == n && p.radius.size() == n && p.mass.size() == n &&
                        p.inv_mass.size() == n && p.inv_inertia.size() == n && p.position.size() == n &&
                        p.velocity.size() == n && p.omega.size() == n && p.force.size() == n && p.torque.size() == n;
@@ -552,6 +556,17 @@ class Simulation {
     update_cell_edge();
   }
 
+  /// What the neighbour list's cut-off adds to reach + skin, m: 1e-12 of the box's largest
+  /// coordinate or extent. Two particles may each move a hair under skin / 2 before a rebuild, so
+  /// the skin alone leaves no room for the rounding of positions and distances (a few units in the
+  /// last place of the coordinates): with a skin below about 1e-7 of the reach, a pair could come
+  /// within reach unlisted. A pair listed by the margin alone is out of reach and adds zeros,
+  /// which change no bit.
+  double list_margin() const {
+    const double scale = std::max({box_.lo.cwiseAbs().maxCoeff(), box_.hi.cwiseAbs().maxCoeff(), box_.extent().maxCoeff()});
+    return 1e-12 * scale;
+  }
+
   /// Reach of pair (a, b) oriented by id: R_i + R_j + range, m.
   double reach(std::uint32_t a, std::uint32_t b) const {
     const auto& p = particles_;
@@ -567,7 +582,7 @@ class Simulation {
     double range = 0;
     for (std::size_t a = 0; a < table_.size(); ++a)
       for (std::size_t b = 0; b < table_.size(); ++b) range = std::max(range, Model::range(table_(a, b), r_max, r_max));
-    cell_edge_ = (2 * r_max + range + config_.skin) * (1 + 1e-9);
+    cell_edge_ = (2 * r_max + range + config_.skin + list_margin()) * (1 + 1e-9);
   }
 
   void refresh_wall_inputs() {
@@ -634,13 +649,17 @@ class Simulation {
   /// A centre beyond a wall plane went through the wall: an overlap above the radius, which only a
   /// time step far too large for the impact speed (or a diverged run) gives. Stopped here, at the
   /// rebuild that its motion triggers, before the wall's force throws it back at any speed and the
-  /// cell grid stretches over its path. Non-finite positions are left to the grid's own message.
+  /// cell grid stretches over its path. A non-finite position is named by its particle's id too.
   void require_inside_box() const {
     const auto& p = particles_;
     for (std::size_t q = 0; q < p.size(); ++q)
       for (int a = 0; a < 3; ++a) {
         const double x = p.position[q][a];
-        if (!std::isfinite(x) || box_.contains(a, x)) continue;
+        if (!std::isfinite(x))
+          throw std::runtime_error("particle id " + std::to_string(p.id[q]) + " has a non-finite position in step " +
+                                   std::to_string(steps_ + 1) + " (" + "xyz"[a] + " = " + format_value(x) +
+                                   "; the run diverged; try a smaller dt)");
+        if (box_.contains(a, x)) continue;
         const bool low = x < box_.lo[a];
         throw std::runtime_error("particle id " + std::to_string(p.id[q]) + " left the box in step " +
                                  std::to_string(steps_ + 1) + ": its centre " + "xyz"[a] + " = " + format_value(x) +
@@ -678,7 +697,7 @@ class Simulation {
     refresh_wall_inputs();
     list_skin_ = config_.skin;
     list_.build(grid_, p.position, rank_, cell_edge_,
-                [&](std::uint32_t a, std::uint32_t b) { return reach(a, b) + list_skin_; });
+                [&, margin = list_margin()](std::uint32_t a, std::uint32_t b) { return reach(a, b) + list_skin_ + margin; });
     refresh_pairs();
     carry_over(old, key_index_, history_, list_.size());
     trigger_.reset(p.position, list_skin_);
@@ -695,7 +714,7 @@ class Simulation {
     std::vector<std::uint64_t> expected, found;
     for (std::uint32_t a = 0; a < p.size(); ++a)
       for (std::uint32_t b = a + 1; b < p.size(); ++b) {
-        const double c = reach(a, b) + list_skin_;
+        const double c = reach(a, b) + list_skin_ + list_margin();
         if ((p.position[a] - p.position[b]).squaredNorm() < c * c) {
           const auto lo = std::min(p.id[a], p.id[b]), hi = std::max(p.id[a], p.id[b]);
           expected.push_back((std::uint64_t{lo} << 32) | hi);
