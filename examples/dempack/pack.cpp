@@ -98,6 +98,42 @@ struct PackRequest {
   std::uint64_t stop_after_steps = 0;   ///< 0 = off
 };
 
+/// A resume goes on with its checkpoint's scenario. A scenario.toml changed since the run started
+/// would then describe a run that was not made (a study judges finished runs by that file, and a
+/// user rereads it): refused, naming the first line that differs. Where the folder is and how many
+/// threads run it are not part of the comparison (a folder may be moved, --threads changed).
+void refuse_edited_scenario(const fs::path& dir, const std::string& checkpoint_scenario) {
+  const fs::path file = dir / "scenario.toml";
+  if (!fs::exists(file)) return;
+  const auto normal = [](Scenario s) {
+    s.output.out_dir.clear();
+    s.run.threads = 0;
+    return s.to_toml();
+  };
+  std::string now;
+  try {
+    now = normal(Scenario::parse_toml_file(file, Scenario::paper()));
+  } catch (const InputError& e) {
+    throw InputError("--resume", dir.string(), "its scenario.toml cannot be read (" + std::string(e.what()) +
+                                                   "); a resume goes on with the scenario of its checkpoint: restore "
+                                                   "the file, or remove it");
+  }
+  const std::string was = normal(Scenario::parse_toml(checkpoint_scenario, "checkpoint", Scenario::paper()));
+  if (now == was) return;
+  std::istringstream a(now), b(was);
+  std::string line_now, line_was;
+  while (std::getline(a, line_now) && std::getline(b, line_was) && line_now == line_was) {
+  }
+  const auto setting = [](const std::string& line) {   // without its comment
+    return std::string(detail::trim_blanks(std::string_view(line).substr(0, line.find('#'))));
+  };
+  throw InputError("--resume", dir.string(),
+                   "its scenario.toml was changed after the run started (it has '" + setting(line_now) +
+                       "' where the run has '" + setting(line_was) +
+                       "'); a resume goes on with the scenario of its checkpoint. Restore the file, or run the changed "
+                       "scenario afresh (dempack pack FILE --out DIR --force)");
+}
+
 /// Builds and validates the scenario from the flags. Nothing is written here.
 PackRequest parse_request(const Args& a) {
   PackRequest req;
@@ -754,6 +790,7 @@ int run_pack(const std::vector<std::string>& argv) {
       if (c.scenario != req.checkpoint_scenario)
         throw CheckpointError("checkpoint.bin changed while this resume started (another process wrote it): "
                               "start the resume again");
+      refuse_edited_scenario(req.out_dir, c.scenario);
       std::visit([&](auto tag) {
         using M = typename decltype(tag)::type;
         if (c.model_name != M::name())

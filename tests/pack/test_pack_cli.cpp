@@ -245,6 +245,30 @@ TEST_CASE("pack: an interrupted and resumed run is bitwise identical to an unint
   CHECK(progress_rows(slurp(a / "thermo.csv"), 2000).size() == 5);   // steps 0, 2000, ..., 8000
 }
 
+TEST_CASE("pack: a resume refuses a scenario.toml changed since the run started, and takes a moved folder") {
+  const fs::path d = fresh_dir("edited");
+  const std::string bed = small_bed + softened + " --set run.max_time=0.0004";
+  REQUIRE(run(bed + " --out " + d.string() + " --stop-after-steps 1000").status == 0);
+  const std::string original = slurp(d / "scenario.toml");
+  // The folder moved (its scenario.toml names the old one): not a change of the run.
+  const fs::path moved = fresh_dir("edited_moved");
+  fs::rename(d, moved);
+  // A changed cap: the run would go on to the checkpoint's, under a file that says otherwise.
+  std::string edited = original;
+  const std::size_t at = edited.find("max_time = ");
+  REQUIRE(at != std::string::npos);
+  edited.replace(at, edited.find('\n', at) - at, "max_time = 0.0008");
+  std::ofstream(moved / "scenario.toml") << edited;
+  const Result refused = run("--resume " + moved.string());
+  CHECK(refused.status == 2);
+  CHECK(refused.output.find("its scenario.toml was changed after the run started (it has 'max_time = 8e-04' where "
+                            "the run has 'max_time = 4e-04')") != std::string::npos);
+  std::ofstream(moved / "scenario.toml") << original;
+  const Result resumed = run("--resume " + moved.string() + " --threads 1");
+  CHECK_MESSAGE(resumed.status == 0, resumed.output);
+  CHECK(json_string_field(slurp(moved / "summary.json"), "stop_reason") == "time_cap");
+}
+
 TEST_CASE("pack: a checkpoint names the programs that ran it, and a resume by another says so and lists both") {
   const fs::path d = fresh_dir("builds");
   const std::string bed = small_bed + softened + " --set output.progress_every_steps=2000";
