@@ -530,6 +530,15 @@ TEST_CASE("study: a record made otherwise than the study defines it is refused, 
   CHECK(refused.err.find("material.friction = 0.3 (expected 0.42)") != std::string::npos);
   CHECK(refused.err.find("Remove such a folder") != std::string::npos);
   CHECK(!fs::exists(fs::path("tiny_other") / "scenarios" / "hertz_cohesion_rep1"));
+  // A file that cannot be read is called damaged, not another definition.
+  std::ofstream(scenario) << "[run\n";
+  const auto damaged = run_dempack("study", both);
+  CAPTURE(damaged.err);
+  CHECK(damaged.status == 2);
+  CHECK(damaged.err.find("its scenario cannot be read") != std::string::npos);
+  CHECK(damaged.err.find("Its checkpoint or scenario file is damaged") != std::string::npos);
+  CHECK(damaged.err.find("another dempack version") == std::string::npos);
+  std::ofstream(scenario) << text;
 
   auto report_args = args;
   report_args.push_back("--report");
