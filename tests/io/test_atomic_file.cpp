@@ -52,5 +52,16 @@ TEST_CASE("write_file_atomically through a process's own temporary replaces the 
   CHECK_THROWS_WITH_AS(write_file_atomically(dir / "taken", "x", "summary"), doctest::Contains("renaming summary"),
                        std::runtime_error);
   CHECK(!std::filesystem::exists(dir / "taken.tmp"));
+  CHECK_THROWS_WITH_AS(write_file_atomically(dir / "no" / "such" / "folder", "x", "summary"),
+                       doctest::Contains("No such file or directory"), std::runtime_error);
+  // A full disk: the temporary is /dev/full, every write fails with ENOSPC, and the message says so.
+  if (std::filesystem::exists("/dev/full")) {
+    std::filesystem::create_symlink("/dev/full", dir / "full.bin.tmp");
+    const std::string expected =
+        "writing checkpoint " + (dir / "full.bin.tmp").string() + " failed: No space left on device";
+    CHECK_THROWS_WITH_AS(write_file_atomically(dir / "full.bin", std::string(1 << 16, 'x'), "checkpoint"),
+                         doctest::Contains(expected.c_str()), std::runtime_error);
+    CHECK(!std::filesystem::exists(dir / "full.bin"));
+  }
   std::filesystem::remove_all(dir);
 }

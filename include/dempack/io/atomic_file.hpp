@@ -2,7 +2,9 @@
 // Replacing a file so that a reader (or a run killed meanwhile) sees the old contents or the new,
 // never a part: the bytes go to "<path>.tmp", are flushed to disk, and the temporary is renamed
 // over `path` (rename is atomic within a file system, POSIX), and the folder flushed after it.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <initializer_list>
 #include <stdexcept>
@@ -59,19 +61,27 @@ inline void write_file_atomically(const std::filesystem::path& path, std::initia
                                   std::string_view what, std::string_view tmp_suffix = ".tmp") {
   const std::filesystem::path tmp = path.string() + std::string(tmp_suffix);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + std::string(what) + " " + tmp.string());
+  if (!f) throw std::runtime_error("cannot write " + std::string(what) + " " + tmp.string() + ": " + std::strerror(errno));
+  // The first failure's errno says why (ENOSPC, EDQUOT, EIO, EFBIG, ...).
   bool ok = true;
-  for (std::string_view p : pieces) ok = ok && std::fwrite(p.data(), 1, p.size(), f) == p.size();
-  ok = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  ok = std::fclose(f) == 0 && ok;
+  int why = 0;
+  const auto step = [&](bool done) {
+    if (ok && !done) why = errno;
+    ok = ok && done;
+  };
+  for (std::string_view p : pieces)
+    if (ok) step(std::fwrite(p.data(), 1, p.size(), f) == p.size());
+  if (ok) step(std::fflush(f) == 0);
+  if (ok) step(::fsync(::fileno(f)) == 0);
+  step(std::fclose(f) == 0);
   // A failed write leaves no temporary behind: on a full disk a partial checkpoint is most of it.
   std::error_code ec;
   if (ok) std::filesystem::rename(tmp, path, ec);
   if (!ok || ec) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error((ok ? "renaming " : "writing ") + std::string(what) + " " + tmp.string() + " failed" +
-                             (ok ? ": " + ec.message() : std::string(" (disk full?)")));
+    throw std::runtime_error((ok ? "renaming " : "writing ") + std::string(what) + " " + tmp.string() + " failed: " +
+                             (ok ? ec.message() : std::string(why != 0 ? std::strerror(why) : "an I/O error")));
   }
   detail::sync_folder_of(path);
 }
