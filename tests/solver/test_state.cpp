@@ -188,3 +188,17 @@ TEST_CASE("read_state refuses a damaged or foreign blob and leaves the simulatio
   sim.run(10);   // still usable
   CHECK(sim.step_count() == 60);
 }
+
+TEST_CASE("read_state's pair list: a pair listed twice is found wherever it repeats in its row") {
+  // Particles at indices 0, 1, 2 with ids 5, 1, 2. Row 0 (index 0, id 5) holds both pairs with
+  // id 5, though id 5 is their upper member; the repeat is not next to its twin.
+  const std::vector<std::uint32_t> id{5, 1, 2}, rank = id_ranks(id);
+  const auto list_of = [&](std::vector<std::uint32_t> lower, std::vector<std::uint32_t> upper) {
+    return detail::state_io::list_from_ids(id, rank, lower, upper);
+  };
+  CHECK(list_of({1, 2}, {5, 5}).size() == 2);
+  CHECK_THROWS_WITH_AS(list_of({1, 2, 1}, {5, 5, 5}), "read_state: the pair of ids 1 and 5 is listed twice",
+                       std::runtime_error);
+  CHECK_THROWS_WITH_AS(list_of({1, 1}, {5, 5}), "read_state: the pair of ids 1 and 5 is listed twice",
+                       std::runtime_error);
+}

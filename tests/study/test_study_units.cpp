@@ -667,9 +667,16 @@ TEST_CASE("a key set twice, in one list or by two axes at one grid point, is ref
   CHECK(error_of(radius + elsewhere) == "(no error)");   // no other axis sets run.dt
   // A condition's `when` refines its own `set`: the paper grid's Hooke cohesion is allowed.
   CHECK_NOTHROW(Study::paper_grid().runs());
-  // One list naming a key twice.
-  CHECK(error_of("set = [\"run.dt=5e-9\", \"particles.count=120\", \"run.dt=2e-9\"]\n" + radius) ==
-        "set = run.dt=2e-9: sets run.dt a second time (entry 1 is run.dt=5e-9): give each key once");
+  // The study's own set applies in order (what --quick, --reduced and --set append to it): a key
+  // named again there is the later value, and the study.toml a study writes reads back.
+  const Study repeated = Study::parse_toml("set = [\"run.dt=5e-9\", \"particles.count=120\", \"run.dt=2e-9\"]\n" + radius,
+                                           "test.toml", ".");
+  CHECK(repeated.runs().front().scenario.run.dt == 2e-9);
+  Study quick = Study::paper_grid();
+  quick.make_quick();
+  quick.set.push_back("run.max_time=0.1");   // as --set after --quick
+  CHECK(Study::parse_toml(quick.to_toml(), "study.toml", ".").runs().front().scenario.run.max_time == 0.1);
+  // An axis value's list naming a key twice.
   CHECK(error_of("[[axis]]\nname = \"c\"\n[[axis.condition]]\nlabel = \"x\"\nset = [\"particles.count=120\", "
                  "\"particles.count=100\"]\n")
             .find("axis[1].condition x.set = particles.count=100: sets particles.count a second time") !=

@@ -391,10 +391,10 @@ inline Study Study::parse_toml(std::string_view text, std::string_view source, c
     if (s.base_is_file() && std::filesystem::path(s.base).is_relative())
       s.base = std::filesystem::absolute(dir / s.base).lexically_normal().string();
   }
-  if (const toml::node* n = table.get("set")) {
-    s.set = detail::study_strings(*n, "set");
-    detail::refuse_repeated_keys(s.set, "set");
-  }
+  // The study's own `set` may name a key again: its overrides apply in order, and --quick,
+  // --reduced, --set and --allow-large-dt append theirs to it (the study.toml a study writes holds
+  // them all). An axis value's lists have no such order of authority: a repeat there is refused.
+  if (const toml::node* n = table.get("set")) s.set = detail::study_strings(*n, "set");
   if (const toml::node* n = table.get("replicates")) {
     if (!n->is_integer() || *n->value_exact<std::int64_t>() < 1)
       throw InputError("replicates", detail::toml_node_text(*n), "must be an integer >= 1");

@@ -141,14 +141,16 @@ inline VerletList list_from_ids(const std::vector<std::uint32_t>& id, const std:
     pj[k] = index_of_id(id_j[k]);
     if (!(rank[pi[k]] < rank[pj[k]])) throw std::runtime_error("read_state: a pair is not ordered by id");
   }
-  // A pair listed twice would have its force added twice. The pairs of a row are contiguous (the
-  // row order is checked below), so a mark per partner, stamped with the row, finds a repeat.
+  // A pair listed twice would have its force added twice. A pair's row is its lower index (either
+  // member, whichever sorts first), and the pairs of a row are contiguous (the row order is
+  // checked below): a mark per partner (the higher index), stamped with the row, finds a repeat.
   std::vector<std::uint32_t> seen_in_row(n, std::numeric_limits<std::uint32_t>::max());
   for (std::size_t k = 0; k < pairs; ++k) {
-    if (seen_in_row[pj[k]] == pi[k])
+    const std::uint32_t row = std::min(pi[k], pj[k]), partner = std::max(pi[k], pj[k]);
+    if (seen_in_row[partner] == row)
       throw std::runtime_error("read_state: the pair of ids " + std::to_string(id_i[k]) + " and " +
                                std::to_string(id_j[k]) + " is listed twice");
-    seen_in_row[pj[k]] = pi[k];
+    seen_in_row[partner] = row;
   }
   VerletList list;
   try {
