@@ -34,6 +34,7 @@ void usage(std::ostream& os) {
 
 int main(int argc, char** argv) {
   dempack::cli::ignore_broken_pipes();
+  dempack::cli::unblock_stop_signals();
   if (argc < 2) {
     usage(std::cerr);
     return 2;

@@ -18,16 +18,20 @@ inline sigset_t stop_signal_set() {
   return set;
 }
 
-/// Installs `handler` for the stop signals, then unblocks them: a study starts its runs with them
-/// blocked (study.cpp, launch), so that one sent between its fork and the run's exec waits,
-/// pending, for this handler instead of being lost with the study's handler.
+/// Unblocks the stop signals, at the start of main(): a study starts its runs with them blocked
+/// (study.cpp, launch), so that one sent between its fork and the run's exec stays pending instead
+/// of being lost with the study's handler. Until a command installs its handlers (on_stop_signals)
+/// they have their default action: a run stopped while it sets up ends at once, with nothing lost.
+inline void unblock_stop_signals() {
+  const sigset_t stops = stop_signal_set();
+  ::pthread_sigmask(SIG_UNBLOCK, &stops, nullptr);
+}
+
 inline void on_stop_signals(void (*handler)(int)) {
   std::signal(SIGINT, handler);
   std::signal(SIGTERM, handler);
   struct sigaction now {};
   if (::sigaction(SIGHUP, nullptr, &now) == 0 && now.sa_handler != SIG_IGN) std::signal(SIGHUP, handler);
-  const sigset_t stops = stop_signal_set();
-  ::pthread_sigmask(SIG_UNBLOCK, &stops, nullptr);
 }
 
 /// A broken pipe on stdout or stderr (the reader of `2>&1 | tee log` gone) would by default kill

@@ -450,8 +450,8 @@ pid_t launch(const StudyRun& r, const fs::path& dir, std::uint64_t threads, RunS
   argv.push_back(nullptr);
   std::cout.flush();
   std::cerr.flush();
-  // The stop signals are blocked from before the fork to the run's own handlers (on_stop_signals,
-  // which unblocks them): a mask and pending signals survive exec, so a signal that reaches the
+  // The stop signals are blocked from before the fork to the start of the run's main()
+  // (unblock_stop_signals): a mask and pending signals survive exec, so a signal that reaches the
   // child in between (forwarded once by the study, or a Ctrl-C to the process group) waits for the
   // run to take it, instead of setting the study's flag in the child and being lost with it.
   const sigset_t stops = stop_signal_set();

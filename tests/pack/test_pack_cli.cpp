@@ -674,10 +674,10 @@ TEST_CASE("pack: a running pack holds its folder's lock, fresh and over an earli
   }
 }
 
-TEST_CASE("pack: a stop signal pending when it starts (blocked by the study that launched it) stops it with a checkpoint") {
+TEST_CASE("pack: a stop signal pending when it starts (blocked by the study that launched it) stops it") {
   // A study blocks the stop signals across its fork and the run's exec; one sent in between is
-  // pending when pack starts. It must reach pack's handler once pack unblocks them: the run stops
-  // at its first check and says why, instead of running to its cap with the signal blocked.
+  // pending when pack starts. pack unblocks them first thing: the signal ends it then, before any
+  // work (its default action), instead of waiting blocked while the run goes on to its cap.
   const fs::path d = fresh_dir("pending");
   std::vector<std::string> args;
   std::istringstream words(small_bed + " --set run.max_time=0.05 --out " + d.string());
@@ -685,10 +685,11 @@ TEST_CASE("pack: a stop signal pending when it starts (blocked by the study that
   const pid_t pid = start_pack(args, -1, SIGTERM);
   int status = 0;
   REQUIRE(::waitpid(pid, &status, 0) == pid);
-  CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
-  CHECK(fs::exists(d / "checkpoint.bin"));
-  CHECK(json_string_field(slurp(d / "summary.json"), "stop_reason") == "signal");   // not "time_cap"
+  CHECK(WIFSIGNALED(status));
+  CHECK(WTERMSIG(status) == SIGTERM);
+  CHECK_FALSE(fs::exists(d / "summary.json"));
+  // A signal that arrives once the run has begun still writes a checkpoint and stops it (the
+  // test of the folder lock below sends one to a running pack).
 }
 
 TEST_CASE("pack: a broken pipe on its output (a `| tee` gone) does not kill the run, which finishes") {
