@@ -55,10 +55,12 @@ void refuse_unresolved_impact(const Args& a, const ImpactSetup& s, const Materia
   const std::string speed = a.text("--speed", format_value(s.speed));
   // The deepest overlap the laws are meant for (Hertz's theory holds for overlaps small against R).
   constexpr double max_overlap_fraction = 0.1;
-  const double overlap = law == NormalModelKind::hertz
-                             ? hertz_peak_overlap(mass_eff, radius_eff, young_eff, normal_speed)
-                             : normal_speed * hooke_collision_time(mass_eff, radius_eff, young_eff,
-                                                                   m.characteristic_velocity, m.restitution) / pi;
+  // Hooke, undamped: v / omega_0, omega_0 = pi sqrt(1 - beta^2) / t_c of the damped collision.
+  const double hooke_t0 = hooke_collision_time(mass_eff, radius_eff, young_eff, m.characteristic_velocity,
+                                               m.restitution) *
+                          std::sqrt(1.0 - damping_beta(m.restitution) * damping_beta(m.restitution));
+  const double overlap = law == NormalModelKind::hertz ? hertz_peak_overlap(mass_eff, radius_eff, young_eff, normal_speed)
+                                                       : normal_speed * hooke_t0 / pi;
   if (overlap > max_overlap_fraction * radius_eff)
     throw InputError("--speed", speed,
                      "drives the spheres " + format_value(overlap / radius_eff) + " R* into each other (elastic peak " +

@@ -336,11 +336,13 @@ void check_records(const std::vector<const StudyRun*>& runs, const fs::path& dir
   if (first_folder.empty()) return;
   const std::string also =
       others.empty() ? "" : "; so were " + std::to_string(others.size()) + " other run(s): " + join_first(others, ", ", 5);
-  // A file that cannot be read is damaged (or not dempack's), not a run of another definition.
+  // A file that cannot be read is damaged, or of another dempack's format: not a run of another
+  // definition, and a started run keeps its other files if only its checkpoint goes.
   if (first_why.rfind("its scenario cannot be read", 0) == 0)
     throw InputError("scenario", first_folder,
-                     first_why + also + ". Its checkpoint or scenario file is damaged: remove checkpoint.bin to start " +
-                         "that run again from its beginning (or the folder), or choose another --out");
+                     first_why + also + ". The file is damaged or of another dempack version: remove the folder to " +
+                         "run it again (a started run: its checkpoint.bin alone, to start it from its beginning), or " +
+                         "choose another --out");
   throw InputError("scenario", first_folder,
                    first_why + ", not as this study defines it (another dempack version, or an edited scenario)" + also +
                        ". Remove such a folder to run it again, or choose another --out");

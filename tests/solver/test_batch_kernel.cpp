@@ -455,3 +455,27 @@ TEST_CASE("Eigen's Vec3 dot and squaredNorm add (x + y) + z, as the packs do") {
   }
   CHECK(differ_from_other_order > 0);   // the vectors do tell the orders apart
 }
+
+TEST_CASE("WallCache: near_wall lists, in order, the particles with a candidate wall or a wall history in use") {
+  // Four particles in a 1 mm box: near the floor, in the middle, near the floor and a side, in the
+  // middle with a wall history still in use (left behind since the last build).
+  const Material m = dempack::test::soft_material();
+  const Box box{Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3)};
+  ParticleSystem p;
+  const double r = 50e-6;
+  p.add(Vec3(0.5e-3, 0.5e-3, r + 1e-7), r, m, 0);
+  p.add(Vec3(0.5e-3, 0.5e-3, 0.5e-3), r, m, 0);
+  p.add(Vec3(r + 1e-7, 0.5e-3, r + 1e-7), r, m, 0);
+  p.add(Vec3(0.4e-3, 0.4e-3, 0.4e-3), r, m, 0);
+  const auto params = HertzModel::make(m, m);
+  WallCache<HertzModel> cache;
+  cache.refresh(p, &params, [](std::uint16_t) { return 0u; });
+  const std::vector<std::uint8_t> touched = {1u << 4, 0, 0, 1u << 4};
+  cache.refresh_candidates(box, p.position, 1e-6, touched);
+  CHECK(cache.candidates == std::vector<std::uint8_t>{1u << 4, 0, (1u << 0) | (1u << 4), 0});
+  CHECK(cache.near_wall == std::vector<std::uint32_t>{0, 2, 3});
+  CHECK(cache.near_wall_before == std::vector<std::uint32_t>{0, 1, 1, 2, 3});
+  // Without the history in use, the fourth is left out.
+  cache.refresh_candidates(box, p.position, 1e-6, {1u << 4, 0, 0, 0});
+  CHECK(cache.near_wall == std::vector<std::uint32_t>{0, 2});
+}

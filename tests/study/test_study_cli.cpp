@@ -536,8 +536,8 @@ TEST_CASE("study: a record made otherwise than the study defines it is refused, 
   CAPTURE(damaged.err);
   CHECK(damaged.status == 2);
   CHECK(damaged.err.find("its scenario cannot be read") != std::string::npos);
-  CHECK(damaged.err.find("Its checkpoint or scenario file is damaged") != std::string::npos);
-  CHECK(damaged.err.find("another dempack version") == std::string::npos);
+  CHECK(damaged.err.find("The file is damaged or of another dempack version") != std::string::npos);
+  CHECK(damaged.err.find("not as this study defines it") == std::string::npos);
   std::ofstream(scenario) << text;
 
   auto report_args = args;

@@ -29,6 +29,11 @@
 //   when = { "model=hooke" = ["model.cohesion=sjkr"] }   # applied after `set` when another axis
 //   paper = "cohesion"                                   # (here "model") has that label
 //
+// At a grid point each scenario key is set by one axis at most: a condition's `when` may refine
+// its own `set`, not another axis's (that run's label would name a value it did not run); an
+// axis value's list may not name a key twice. The study's `set` comes first and applies in order,
+// so the axes, and a later entry of its own, may replace what it sets.
+//
 // The grid is the product of the axes in order (the first outermost), each point with
 // replicates 1..K innermost; that order numbers the runs, for --shard and for the report.
 #include <charconv>

@@ -311,7 +311,7 @@ class Simulation {
     } else {
       team_body(0, 1);
     }
-    if (setup_error) std::rethrow_exception(setup_error);   // nothing was changed
+    if (setup_error) std::rethrow_exception(setup_error);   // no step was begun: the state is whole
     if (error) {
       // The step that threw had begun (half kick and drift done, not counted): nothing consistent
       // is left to continue from or to save.
