@@ -7,6 +7,7 @@
 #include <variant>
 
 #include <dempack/contact/dispatch.hpp>
+#include <dempack/contact/normal/hooke.hpp>
 #include <dempack/io/json.hpp>
 #include <dempack/io/scenario.hpp>
 #include <dempack/solver/impact.hpp>
@@ -51,16 +52,17 @@ void refuse_unresolved_impact(const Args& a, const ImpactSetup& s, const Materia
   const double mi = mass(s.radius), mj = s.wall ? 0.0 : mass(s.radius_j);
   const double mass_eff = s.wall ? mi : mi * mj / (mi + mj);
   const double radius_eff = s.wall ? s.radius : s.radius * s.radius_j / (s.radius + s.radius_j);
-  const double young_eff = PairProperties::make(m, m).young_eff;
+  const PairProperties pp = PairProperties::make(m, m);
+  const double young_eff = pp.young_eff;
   const std::string speed = a.text("--speed", format_value(s.speed));
   // The deepest overlap the laws are meant for (Hertz's theory holds for overlaps small against R).
   constexpr double max_overlap_fraction = 0.1;
-  // Hooke, undamped: v / omega_0, omega_0 = pi sqrt(1 - beta^2) / t_c of the damped collision.
-  const double hooke_t0 = hooke_collision_time(mass_eff, radius_eff, young_eff, m.characteristic_velocity,
-                                               m.restitution) *
-                          std::sqrt(1.0 - damping_beta(m.restitution) * damping_beta(m.restitution));
+  // Hooke, undamped: v sqrt(m* / k_n), with the law's own k_n.
+  const auto hooke_overlap = [&] {
+    return normal_speed * std::sqrt(mass_eff / Hooke::stiffness(Hooke::make(pp, s.options), radius_eff, mass_eff));
+  };
   const double overlap = law == NormalModelKind::hertz ? hertz_peak_overlap(mass_eff, radius_eff, young_eff, normal_speed)
-                                                       : normal_speed * hooke_t0 / pi;
+                                                       : hooke_overlap();
   if (overlap > max_overlap_fraction * radius_eff)
     throw InputError("--speed", speed,
                      "drives the spheres " + format_value(overlap / radius_eff) + " R* into each other (elastic peak " +
